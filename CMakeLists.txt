@@ -1,0 +1,38 @@
+# SPDX-License-Identifier: Apache-2.0
+cmake_minimum_required(VERSION 3.25)
+project(swiftlet LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SWIFTLET_WERROR "Treat warnings as errors" OFF)
+option(SWIFTLET_BUILD_TESTS "Build tests and benchmarks" ON)
+
+add_library(swiftlet_warnings INTERFACE)
+target_compile_options(swiftlet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+                       $<$<BOOL:${SWIFTLET_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Simbody REQUIRED)
+find_package(Threads REQUIRED)
+
+# Folders are libraries; the dependency rule of DESIGN §2 is enforced by what each links:
+# pipelines -> core_msg only; drivers, sim -> core; tasks -> everything below it.
+add_subdirectory(core)
+add_subdirectory(pipelines)
+add_subdirectory(drivers)
+add_subdirectory(sim)
+add_subdirectory(tasks)
+
+if(SWIFTLET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

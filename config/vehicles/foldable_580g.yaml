@@ -1,0 +1,31 @@
+# Foldable quadrotor of Appendix E (E.4.1): 580 g take-off weight, 47 cm tip-to-tip diagonal in X,
+# 5" three-blade props on Gemfan 1806 2300KV motors, four servo-driven arms (~170° range).
+# Part masses/dimensions are our estimates for the E.3.1 model; they sum to 580 g and place the
+# rotor axes so that the X diagonal is 47 cm tip to tip: sqrt(2)·l + b + r_rot = 0.235 m.
+name: foldable_580g
+m_body_kg: 0.446          # frame centre, battery, Snapdragon, servos (65 g of morphing hardware, E.4.1)
+l_body_m: 0.09
+h_body_m: 0.04
+r_body_m: [0.0, 0.0, 0.0]
+m_arm_kg: 0.010
+l_pivot_m: 0.04
+b_arm_m: 0.115
+w_arm_m: 0.015
+h_arm_m: 0.008
+m_mot_kg: 0.019           # Gemfan M1806L
+r_mot_m: 0.0115
+h_mot_m: 0.015
+m_rot_kg: 0.0045          # 5" three-blade propeller
+r_rot_m: 0.0635
+h_rot_m: 0.005
+rotor_z_offset_m: 0.01    # adjacent props 2 cm apart vertically (E.2)
+theta_rad: [0.7853981633974483, 0.7853981633974483, 0.7853981633974483, 0.7853981633974483]  # X
+spin: [1.0, -1.0, 1.0, -1.0]
+k_drag_m: 0.016
+alpha_s: 0.03
+f_min_N: 0.05
+f_max_N: 4.0              # thrust/weight ≈ 2.8
+motor_tilt_rad: 0.0
+drag_linear_Nspm: [0.10, 0.10, 0.15]
+servo_rate_radps: 6.0     # HS-5070MH: ~0.1 s per 60° at 7.4 V
+servo_omega_n: 200.0

@@ -1,0 +1,9 @@
+# core_msg: the plain message structs and the Params protocol; header-only, Eigen only.
+add_library(swiftlet_core_msg INTERFACE)
+target_include_directories(swiftlet_core_msg INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(swiftlet_core_msg INTERFACE Eigen3::Eigen)
+
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(swiftlet_core STATIC ${CORE_SOURCES})
+target_link_libraries(swiftlet_core PUBLIC swiftlet_core_msg Boost::boost yaml-cpp spdlog::spdlog
+                      Threads::Threads PRIVATE swiftlet_warnings)

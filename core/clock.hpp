@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+// Clocks: the runtime's time base. Tasks see time only through Tick (task.hpp); the lockstep
+// runtime drives a VirtualClock, the real-time runtime a MonotonicClock. monotonic_now_ns() is
+// wall time for statistics (execution time, latency) and never feeds control.
+#pragma once
+#include <atomic>
+#include <cstdint>
+
+namespace swiftlet {
+
+int64_t monotonic_now_ns();
+// CPU time consumed by the calling thread: what a step costs, excluding preemption.
+int64_t thread_cpu_now_ns();
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual int64_t now_ns() const = 0;
+};
+
+class VirtualClock final : public Clock {
+ public:
+  int64_t now_ns() const override { return t_ns_.load(std::memory_order_relaxed); }
+  void set(int64_t t_ns) { t_ns_.store(t_ns, std::memory_order_relaxed); }
+
+ private:
+  std::atomic<int64_t> t_ns_{0};
+};
+
+// Monotonic time since the clock's epoch (construction or reset), so runs start near t = 0.
+class MonotonicClock final : public Clock {
+ public:
+  MonotonicClock() : epoch_ns_(monotonic_now_ns()) {}
+  int64_t now_ns() const override { return monotonic_now_ns() - epoch_ns_; }
+  int64_t epoch_ns() const { return epoch_ns_; }
+  void reset_epoch(int64_t epoch_ns) { epoch_ns_ = epoch_ns; }
+
+ private:
+  int64_t epoch_ns_;
+};
+
+}  // namespace swiftlet

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: Apache-2.0
+// What both runtimes share: the task table, wiring checks and per-task statistics. Tasks are
+// ordered by priority (higher first), then by the order they were added; that order is the
+// lockstep execution order and so part of the determinism contract.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "core/task.hpp"
+
+namespace swiftlet {
+
+class RuntimeBase {
+ public:
+  struct Entry {
+    Task* task = nullptr;
+    TaskStats stats;
+    int64_t last_run_ns = 0;
+    bool has_run = false;
+  };
+
+  explicit RuntimeBase(int64_t base_tick_ns) : base_tick_ns_(base_tick_ns) {}
+  virtual ~RuntimeBase() = default;
+
+  // Wiring-time check: periods must be positive multiples of the base tick. Throws
+  // std::invalid_argument (start-up only).
+  void add(Task& task);
+  const std::vector<Entry>& entries() const { return entries_; }
+  const TaskStats* stats(const std::string& task_name) const;
+  int64_t base_tick_ns() const { return base_tick_ns_; }
+
+ protected:
+  std::vector<Entry>& mutable_entries() { return entries_; }
+
+ private:
+  int64_t base_tick_ns_;
+  std::vector<Entry> entries_;
+};
+
+// Deterministic virtual-time runtime (simulation, replay, tests). At every base tick the due
+// periodic tasks run in priority order, then on-data tasks whose inputs hold data. Execution
+// time is the step's thread CPU time; lateness is zero by construction.
+class LockstepRuntime final : public RuntimeBase {
+ public:
+  LockstepRuntime(class VirtualClock& clock, int64_t base_tick_ns);
+  // Runs ticks t = now, now + base, ... up to t_end_ns, or until `stop` becomes true (checked
+  // after every tick). Returns the time of the last tick run.
+  int64_t run_until(int64_t t_end_ns, const std::atomic<bool>& stop);
+
+ private:
+  void run_entry(Entry& e, int64_t t_ns);
+  VirtualClock& clock_;
+  int64_t next_tick_ns_ = 0;
+};
+
+// Thread-per-task runtime: SCHED_FIFO at each task's priority, mlockall, CPU affinity and
+// clock_nanosleep(TIMER_ABSTIME). Without permission for real-time scheduling it logs one
+// warning and runs with SCHED_OTHER; overruns and missed releases are counted, never hidden.
+class RealtimeRuntime final : public RuntimeBase {
+ public:
+  RealtimeRuntime(class MonotonicClock& clock, int64_t base_tick_ns);
+  // Runs every task on its own thread for duration_ns or until `stop` becomes true.
+  void run_for(int64_t duration_ns, const std::atomic<bool>& stop);
+  bool realtime_scheduling() const { return fifo_granted_.load(); }
+  bool memory_locked() const { return memory_locked_; }
+
+ private:
+  void run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_abs_ns);
+  void run_on_data(Entry& e, int64_t end_abs_ns);
+  void enter_realtime(const TaskSpec& spec);
+  MonotonicClock& clock_;
+  std::atomic<bool> done_{false};
+  std::atomic<bool> fifo_granted_{true};
+  std::atomic<bool> warned_{false};
+  bool memory_locked_ = false;
+};
+
+}  // namespace swiftlet

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: Apache-2.0
+// The task model (DESIGN §3): a task is either periodic (period, offset, priority, optional CPU)
+// or on-data (woken when one of its input channels has data). The same task object runs under
+// the lockstep runtime (virtual time) and the real-time runtime (a SCHED_FIFO thread each).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <variant>
+
+#include "core/histogram.hpp"
+#include "core/wakeup.hpp"
+
+namespace swiftlet {
+
+struct Periodic {
+  int64_t period_ns = 0;
+  int64_t offset_ns = 0;  // release at offset + k * period
+};
+struct OnData {};
+
+struct TaskSpec {
+  std::string name;
+  std::variant<Periodic, OnData> trigger;
+  int priority = 0;        // higher runs first (lockstep) / SCHED_FIFO priority (real time)
+  int cpu = -1;            // CPU affinity in the real-time runtime; -1 = any
+  int64_t budget_ns = 0;   // execution-time budget; 0 = the period
+};
+
+// What a task sees of time. now_ns is the runtime clock (virtual or monotonic since start).
+struct Tick {
+  int64_t now_ns = 0;
+  int64_t dt_ns = 0;   // since this task's previous run (0 on the first)
+  uint64_t index = 0;  // how many times the task has run before
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual const TaskSpec& spec() const = 0;
+  virtual void step(const Tick& tick) = 0;
+  // On-data tasks: true when an input holds data. Called only from the task's own thread.
+  virtual bool has_input() const { return false; }
+  // On-data tasks: the Wakeup their input channels notify (set on the channels at wiring).
+  Wakeup& wakeup() { return wakeup_; }
+
+ private:
+  Wakeup wakeup_;
+};
+
+// Execution statistics the runtime keeps per task (never the task itself).
+struct TaskStats {
+  uint64_t runs = 0;
+  uint64_t overruns = 0;    // execution time exceeded the budget (or period)
+  uint64_t missed = 0;      // releases skipped because the previous run was still going
+  Histogram exec_ns;
+  Histogram lateness_ns;    // release-to-start delay (always 0 in lockstep)
+};
+
+inline int64_t budget_of(const TaskSpec& spec) {
+  if (spec.budget_ns > 0) return spec.budget_ns;
+  if (const auto* p = std::get_if<Periodic>(&spec.trigger)) return p->period_ns;
+  return 0;
+}
+
+}  // namespace swiftlet

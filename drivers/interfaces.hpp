@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: Apache-2.0
+// The hardware boundary (DESIGN §2): the flight graph talks to sensors and actuators only through
+// these. Implementations: sim/ (the Simbody plant) today; MAVLink/V4L2/serial drivers onboard.
+// Every call is non-blocking and allocation-free: sources return false when nothing is new.
+#pragma once
+#include "core/msg/commands.hpp"
+#include "core/msg/imu_sample.hpp"
+#include "core/msg/pose_measurement.hpp"
+
+namespace swiftlet::drivers {
+
+class ImuSource {
+ public:
+  virtual ~ImuSource() = default;
+  virtual bool read(msg::ImuSample& out) = 0;
+};
+
+class PoseSource {
+ public:
+  virtual ~PoseSource() = default;
+  virtual bool read(msg::PoseMeasurement& out) = 0;
+};
+
+class MotorSink {
+ public:
+  virtual ~MotorSink() = default;
+  virtual void write(const msg::MotorCommand& cmd) = 0;
+};
+
+class ServoSink {
+ public:
+  virtual ~ServoSink() = default;
+  virtual void write(const msg::ArmCommand& cmd) = 0;
+};
+
+}  // namespace swiftlet::drivers

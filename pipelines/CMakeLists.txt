@@ -1,0 +1,21 @@
+# One library per domain so each builds and tests alone. Pipelines see core/msg only.
+foreach(domain control estimation planning mission)
+  file(GLOB_RECURSE SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/*.cpp)
+  if(SRC)
+    add_library(swiftlet_${domain} STATIC ${SRC})
+    target_link_libraries(swiftlet_${domain} PUBLIC swiftlet_core_msg PRIVATE swiftlet_warnings)
+  else()
+    add_library(swiftlet_${domain} INTERFACE)
+    target_link_libraries(swiftlet_${domain} INTERFACE swiftlet_core_msg)
+  endif()
+endforeach()
+add_library(swiftlet_pipelines INTERFACE)
+target_link_libraries(swiftlet_pipelines INTERFACE swiftlet_control swiftlet_estimation
+                      swiftlet_planning swiftlet_mission)
+# Missions plan with motion primitives.
+get_target_property(_mission_type swiftlet_mission TYPE)
+if(_mission_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning)
+else()
+  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning)
+endif()

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "pipelines/mission/hover_mission.hpp"
+
+#include <cmath>
+
+#include "pipelines/planning/min_jerk_primitive.hpp"
+
+namespace swiftlet::mission {
+
+namespace {
+
+double yaw_of(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+msg::ReferenceSegment hold(const Eigen::Vector3d& p, double yaw, int64_t t_ns, bool armed) {
+  msg::ReferenceSegment seg;
+  seg.header.stamp_ns = t_ns;
+  seg.t0_ns = t_ns;
+  seg.duration_s = 0.0;
+  seg.coeffs.col(0) = p;
+  seg.yaw0_rad = seg.yaw1_rad = yaw;
+  seg.armed = armed;
+  return seg;
+}
+
+msg::ReferenceSegment min_jerk(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double T, double yaw,
+                               int64_t t_ns) {
+  planning::AxisState3 a, b;
+  a.p = from;
+  b.p = to;
+  return planning::to_segment(planning::MinJerkPrimitive(a, b, T), t_ns, yaw, yaw, true);
+}
+
+}  // namespace
+
+void HoverMission::enter(msg::MissionMode mode, int64_t t_ns) {
+  mode_ = mode;
+  mode_t0_ns_ = t_ns;
+  changed_ = true;
+}
+
+HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+  changed_ = false;
+  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  switch (mode_) {
+    case msg::MissionMode::Idle:
+      ref_ = hold(x.p_WB, yaw_of(x.q_WB), t_ns, false);
+      if (!x.valid) {
+        first_valid_ns_ = -1;
+        break;
+      }
+      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
+      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+        start_W_ = x.p_WB;
+        yaw_ = yaw_of(x.q_WB);
+        const Eigen::Vector3d above = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
+        hover_point_W_ = above + params_.waypoint_offset_m;
+        ref_ = min_jerk(start_W_, above, params_.takeoff_time_s, yaw_, t_ns);
+        enter(msg::MissionMode::Takeoff, t_ns);
+      }
+      break;
+    case msg::MissionMode::Takeoff:
+      if (t_mode >= params_.takeoff_time_s) {
+        const Eigen::Vector3d above = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
+        ref_ = (hover_point_W_ - above).norm() > 1e-6
+                   ? min_jerk(above, hover_point_W_, params_.transfer_time_s, yaw_, t_ns)
+                   : hold(hover_point_W_, yaw_, t_ns, true);
+        enter(msg::MissionMode::Hover, t_ns);
+      }
+      break;
+    case msg::MissionMode::Hover: {
+      const double transfer = ref_.duration_s;
+      if (t_mode >= transfer + params_.hover_time_s) {
+        Eigen::Vector3d low = hover_point_W_;
+        low.z() = start_W_.z() + params_.land_approach_height_m;
+        ref_ = min_jerk(hover_point_W_, low, params_.land_time_s, yaw_, t_ns);
+        enter(msg::MissionMode::Land, t_ns);
+      }
+      break;
+    }
+    case msg::MissionMode::Land: {
+      const int64_t descent_t0 = mode_t0_ns_ + static_cast<int64_t>(params_.land_time_s * 1e9);
+      if (t_ns >= descent_t0 && !descending_) {
+        descending_ = true;
+        // Constant-speed descent, long enough to reach well below the ground: contact ends it.
+        Eigen::Vector3d low = hover_point_W_;
+        low.z() = start_W_.z() + params_.land_approach_height_m;
+        ref_ = hold(low, yaw_, t_ns, true);
+        ref_.duration_s = 60.0;
+        ref_.coeffs.col(1) = Eigen::Vector3d(0, 0, -params_.touchdown_speed_mps);
+      }
+      const bool low = x.p_WB.z() - start_W_.z() < params_.touchdown_height_m;
+      const bool still = std::abs(x.v_WB.z()) < 0.5 * params_.touchdown_speed_mps;
+      if (t_ns >= descent_t0 && low && still) {
+        if (touchdown_since_ns_ < 0) touchdown_since_ns_ = t_ns;
+        if (static_cast<double>(t_ns - touchdown_since_ns_) * 1e-9 >= params_.touchdown_hold_s) {
+          ref_ = hold(x.p_WB, yaw_, t_ns, false);
+          enter(msg::MissionMode::Landed, t_ns);
+        }
+      } else {
+        touchdown_since_ns_ = -1;
+      }
+      break;
+    }
+    default:
+      ref_.armed = false;
+      break;
+  }
+  Output out;
+  out.reference = ref_;
+  out.mode = mode_;
+  out.mode_changed = changed_;
+  out.done = mode_ == msg::MissionMode::Landed;
+  return out;
+}
+
+}  // namespace swiftlet::mission

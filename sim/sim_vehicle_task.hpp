@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: Apache-2.0
+// plant, 1 kHz, top priority: applies the newest motor and arm commands, steps the Simbody plant
+// by one millisecond, samples the IMU and the VIO-like pose sensor (delivered after its latency)
+// and publishes ground truth for the scorer. Sensor data leaves through channels that the
+// sim drivers (sim_drivers.hpp) expose to the flight graph.
+#pragma once
+#include <memory>
+
+#include "core/channel.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "sim/imu_model.hpp"
+#include "sim/pose_sensor.hpp"
+#include "sim/quadrotor_plant.hpp"
+
+namespace swiftlet::sim {
+
+class SimVehicleTask final : public Task {
+ public:
+  struct Channels {
+    Channel<msg::MotorCommand>& motor_in;
+    Channel<msg::ArmCommand>& arm_in;
+    Channel<msg::ImuSample>& imu_out;
+    Channel<msg::PoseMeasurement>& pose_out;
+    Channel<msg::StateEstimate>& truth_out;
+  };
+  SimVehicleTask(QuadrotorPlant& plant, ImuModel& imu, PoseSensor& pose, Channels ch)
+      : plant_(plant), imu_(imu), pose_(pose), ch_(ch) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+  const PlantState& state() const { return plant_.state(); }
+
+ private:
+  TaskSpec spec_{"plant", Periodic{kNsPerMs, 0}, 99, -1, 0};
+  QuadrotorPlant& plant_;
+  ImuModel& imu_;
+  PoseSensor& pose_;
+  Channels ch_;
+  uint64_t truth_seq_ = 0;
+};
+
+}  // namespace swiftlet::sim

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+// controller, 100 Hz (the slot the MPC takes later): samples the mission's reference segment at
+// the current time and runs the flatness-based position controller (DESIGN §8) on the newest
+// estimate → collective thrust + body rates for the rate loop. Disarmed until the mission arms.
+#pragma once
+#include "core/channel.hpp"
+#include "core/msg/commands.hpp"
+#include "core/msg/reference.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "pipelines/control/position_controller.hpp"
+
+namespace swiftlet::tasks {
+
+class ControllerTask final : public Task {
+ public:
+  struct Inputs {
+    Channel<msg::StateEstimate>& estimate;
+    Channel<msg::ReferenceSegment>& reference;
+  };
+  ControllerTask(const control::PositionControllerParams& params, Inputs in, Channel<msg::RateThrustCommand>& out)
+      : params_(params), in_(in), out_(out) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+
+ private:
+  TaskSpec spec_{"controller", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
+  control::PositionControllerParams params_;
+  Inputs in_;
+  Channel<msg::RateThrustCommand>& out_;
+  msg::StateEstimate estimate_;
+  msg::ReferenceSegment reference_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/ekf_task.hpp"
+
+namespace swiftlet::tasks {
+
+void EkfTask::step(const Tick& tick) {
+  msg::ImuSample imu;
+  while (in_.imu.pop(imu)) {
+    ekf_.propagate(imu);
+    last_imu_ = imu.header;
+  }
+  msg::PoseMeasurement z;
+  while (in_.pose.pop(z)) ekf_.update_pose(z);
+  msg::StateEstimate x = ekf_.estimate();
+  x.header.stamp_ns = ekf_.initialized() ? x.header.stamp_ns : tick.now_ns;
+  x.header.seq = seq_++;
+  x.header.trace_id = last_imu_.trace_id;
+  x.header.wall_ns = last_imu_.wall_ns;
+  for (auto* ch : out_) ch->push(x);
+}
+
+}  // namespace swiftlet::tasks

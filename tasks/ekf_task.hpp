@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: Apache-2.0
+// ekf, 250 Hz: propagates the vehicle error-state EKF with every queued IMU sample, then applies
+// the (delayed) pose measurements that arrived, re-propagating to the present (estimation::Ekf),
+// and publishes the estimate to each consumer.
+#pragma once
+#include <vector>
+
+#include "core/channel.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "pipelines/estimation/ekf.hpp"
+
+namespace swiftlet::tasks {
+
+class EkfTask final : public Task {
+ public:
+  struct Inputs {
+    Channel<msg::ImuSample>& imu;
+    Channel<msg::PoseMeasurement>& pose;
+  };
+  EkfTask(estimation::Ekf& ekf, Inputs in, std::vector<Channel<msg::StateEstimate>*> out)
+      : ekf_(ekf), in_(in), out_(std::move(out)) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+
+ private:
+  TaskSpec spec_{"ekf", Periodic{4 * kNsPerMs, 0}, 80, -1, 0};
+  estimation::Ekf& ekf_;
+  Inputs in_;
+  std::vector<Channel<msg::StateEstimate>*> out_;
+  uint64_t seq_ = 0;
+  msg::Header last_imu_;
+};
+
+}  // namespace swiftlet::tasks

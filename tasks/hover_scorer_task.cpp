@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/hover_scorer_task.hpp"
+
+#include "core/msg/reference_sampling.hpp"
+
+namespace swiftlet::tasks {
+
+void HoverScorerTask::step(const Tick& tick) {
+  in_.status.pop_latest(status_);
+  // References and truth interleave in time; the reference in force is the newest one whose
+  // segment started no later than the truth sample (segments are published at 50 Hz).
+  msg::ReferenceSegment next;
+  bool have_next = in_.reference.pop(next);
+  msg::StateEstimate truth;
+  while (in_.truth.pop(truth)) {
+    while (have_next && next.t0_ns <= truth.header.stamp_ns) {
+      reference_ = next;
+      have_next = in_.reference.pop(next);
+    }
+    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
+    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) {
+      score_.crashed = true;
+      if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
+    }
+    if (status_.mode == msg::MissionMode::Hover) {
+      const double err = (truth.p_WB - msg::sample(reference_, truth.header.stamp_ns).p_W).norm();
+      ++score_.hover_samples;
+      score_.sum_sq_err += err * err;
+      score_.max_err = std::max(score_.max_err, err);
+    }
+  }
+  if (have_next) reference_ = next;  // rest of the queue is newer than any truth seen so far
+  while (in_.reference.pop(next)) reference_ = next;
+
+  if (status_.done && !score_.landed) {
+    score_.landed = true;
+    score_.landed_ns = tick.now_ns;
+  }
+  // Half a second on the ground after motors-off so the summary sees the vehicle at rest.
+  if (score_.landed && tick.now_ns - score_.landed_ns >= kNsPerS / 2) stop_.store(true);
+  if (score_.crashed) stop_.store(true);
+  if (tick.now_ns >= time_limit_ns_ && !score_.landed && score_.failure_reason.empty()) {
+    score_.failure_reason = "time limit reached before landing";
+    stop_.store(true);
+  }
+}
+
+}  // namespace swiftlet::tasks

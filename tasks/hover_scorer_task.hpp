@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scores a `hover` run against ground truth (sim only), 100 Hz, lowest priority: position error
+// of the true vehicle against the mission's reference while in Hover, crash detection, and the
+// end of the run (Landed, crash or time limit) through the stop flag.
+#pragma once
+#include <atomic>
+#include <cmath>
+#include <string>
+
+#include "core/channel.hpp"
+#include "core/msg/mission_status.hpp"
+#include "core/msg/reference.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+
+namespace swiftlet::tasks {
+
+struct HoverScore {
+  uint64_t hover_samples = 0;
+  double sum_sq_err = 0.0;
+  double max_err = 0.0;
+  bool landed = false;
+  bool crashed = false;
+  std::string failure_reason;
+  int64_t landed_ns = -1;
+  double pos_err_rms() const { return hover_samples ? std::sqrt(sum_sq_err / static_cast<double>(hover_samples)) : 0.0; }
+};
+
+class HoverScorerTask final : public Task {
+ public:
+  struct Inputs {
+    Channel<msg::StateEstimate>& truth;
+    Channel<msg::ReferenceSegment>& reference;
+    Channel<msg::MissionStatus>& status;
+  };
+  HoverScorerTask(Inputs in, int64_t time_limit_ns, std::atomic<bool>& stop)
+      : in_(in), time_limit_ns_(time_limit_ns), stop_(stop) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+  const HoverScore& score() const { return score_; }
+
+ private:
+  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
+  Inputs in_;
+  int64_t time_limit_ns_;
+  std::atomic<bool>& stop_;
+  HoverScore score_;
+  msg::ReferenceSegment reference_;
+  msg::MissionStatus status_;
+};
+
+}  // namespace swiftlet::tasks

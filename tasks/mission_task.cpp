@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/mission_task.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace swiftlet::tasks {
+
+void MissionTask::step(const Tick& tick) {
+  estimate_in_.pop_latest(estimate_);
+  const mission::HoverMission::Output o = mission_.step(estimate_, tick.now_ns);
+  if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
+  msg::ReferenceSegment ref = o.reference;
+  ref.header.seq = seq_;
+  msg::MissionStatus status;
+  status.header.stamp_ns = tick.now_ns;
+  status.header.seq = seq_++;
+  status.mode = o.mode;
+  status.done = o.done;
+  for (auto* ch : out_.reference) ch->push(ref);
+  for (auto* ch : out_.status) ch->push(status);
+}
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+// mission, 50 Hz: the state machine of the configured mission (hover for now) on the newest
+// estimate; publishes the reference segment to follow and the mode. Transitions are logged.
+#pragma once
+#include <vector>
+
+#include "core/channel.hpp"
+#include "core/msg/mission_status.hpp"
+#include "core/msg/reference.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "pipelines/mission/hover_mission.hpp"
+
+namespace swiftlet::tasks {
+
+class MissionTask final : public Task {
+ public:
+  struct Outputs {
+    std::vector<Channel<msg::ReferenceSegment>*> reference;
+    std::vector<Channel<msg::MissionStatus>*> status;
+  };
+  MissionTask(const mission::HoverMissionParams& params, Channel<msg::StateEstimate>& estimate, Outputs out)
+      : mission_(params), estimate_in_(estimate), out_(std::move(out)) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+
+ private:
+  TaskSpec spec_{"mission", Periodic{20 * kNsPerMs, 0}, 50, -1, 0};
+  mission::HoverMission mission_;
+  Channel<msg::StateEstimate>& estimate_in_;
+  Outputs out_;
+  msg::StateEstimate estimate_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/rate_loop_task.hpp"
+
+#include "core/clock.hpp"
+
+namespace swiftlet::tasks {
+
+RateLoopTask::RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors,
+                           Histogram& imu_to_motor_ns)
+    : controller_(controller), in_(in), motors_(motors), latency_(imu_to_motor_ns) {}
+
+void RateLoopTask::step(const Tick& tick) {
+  const bool fresh_imu = in_.imu.pop_latest(imu_);
+  in_.command.pop_latest(command_);
+  in_.estimate.pop_latest(estimate_);
+  const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
+  const double dt_s = tick.dt_ns > 0 ? static_cast<double>(tick.dt_ns) * 1e-9 : 1e-3;
+  msg::MotorCommand out = controller_.step(command_, omega_B, dt_s);
+  out.header.stamp_ns = tick.now_ns;
+  out.header.seq = seq_++;
+  out.header.trace_id = imu_.header.trace_id;
+  out.header.wall_ns = imu_.header.wall_ns;
+  motors_.write(out);
+  if (fresh_imu && imu_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - imu_.header.wall_ns);
+}
+
+}  // namespace swiftlet::tasks

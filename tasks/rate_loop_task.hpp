@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+// rate_loop, 1 kHz, highest flight priority: newest gyro sample + newest rate/thrust command →
+// body-rate LQR + allocation (control::RateController, E.9–E.12) → MotorSink. Records the
+// imu→motor latency. Keeps flying the last command if the outer loop goes quiet.
+#pragma once
+#include "core/channel.hpp"
+#include "core/histogram.hpp"
+#include "core/msg/commands.hpp"
+#include "core/msg/imu_sample.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "drivers/interfaces.hpp"
+#include "pipelines/control/rate_controller.hpp"
+
+namespace swiftlet::tasks {
+
+class RateLoopTask final : public Task {
+ public:
+  struct Inputs {
+    Channel<msg::ImuSample>& imu;
+    Channel<msg::RateThrustCommand>& command;
+    Channel<msg::StateEstimate>& estimate;  // for the gyro bias
+  };
+  RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors, Histogram& imu_to_motor_ns);
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+
+ private:
+  TaskSpec spec_{"rate_loop", Periodic{kNsPerMs, 0}, 90, -1, 0};
+  control::RateController& controller_;
+  Inputs in_;
+  drivers::MotorSink& motors_;
+  Histogram& latency_;
+  msg::ImuSample imu_;
+  msg::RateThrustCommand command_;
+  msg::StateEstimate estimate_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/sensor_io_task.hpp"
+
+#include "core/clock.hpp"
+
+namespace swiftlet::tasks {
+
+void SensorIoTask::step(const Tick& /*tick*/) {
+  msg::ImuSample imu;
+  while (imu_.read(imu)) {
+    imu.header.trace_id = next_trace_id_++;
+    imu.header.wall_ns = monotonic_now_ns();
+    for (auto* ch : out_.imu) ch->push(imu);
+  }
+  msg::PoseMeasurement pose;
+  while (pose_.read(pose)) {
+    pose.header.trace_id = next_trace_id_++;
+    pose.header.wall_ns = monotonic_now_ns();
+    for (auto* ch : out_.pose) ch->push(pose);
+  }
+}
+
+}  // namespace swiftlet::tasks

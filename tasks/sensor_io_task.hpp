@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: Apache-2.0
+// sensor_io, 1 kHz: drains the driver sources (IMU, pose) and fans each sample out to the
+// channels of its consumers (one SPSC queue per consumer, DESIGN §3). Stamps wall_ns and
+// trace_id at entry so latency is measured from here.
+#pragma once
+#include <vector>
+
+#include "core/channel.hpp"
+#include "core/task.hpp"
+#include "core/time.hpp"
+#include "drivers/interfaces.hpp"
+
+namespace swiftlet::tasks {
+
+class SensorIoTask final : public Task {
+ public:
+  struct Outputs {
+    std::vector<Channel<msg::ImuSample>*> imu;
+    std::vector<Channel<msg::PoseMeasurement>*> pose;
+  };
+  SensorIoTask(drivers::ImuSource& imu, drivers::PoseSource& pose, Outputs out) : imu_(imu), pose_(pose), out_(std::move(out)) {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+
+ private:
+  TaskSpec spec_{"sensor_io", Periodic{kNsPerMs, 0}, 95, -1, 0};
+  drivers::ImuSource& imu_;
+  drivers::PoseSource& pose_;
+  Outputs out_;
+  uint64_t next_trace_id_ = 1;
+};
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/sim_config.hpp"
+
+#include <algorithm>
+
+#include "core/param_loader.hpp"
+
+namespace swiftlet::tasks {
+
+const std::vector<std::string>& known_missions() {
+  static const std::vector<std::string> kMissions{"hover"};
+  return kMissions;
+}
+
+bool load_sim_config(const std::string& config_dir, const std::string& mission, const std::string& config_file,
+                     const std::vector<std::string>& sets, SimConfig& out, std::vector<std::string>& errors) {
+  const auto& missions = known_missions();
+  if (std::find(missions.begin(), missions.end(), mission) == missions.end()) {
+    std::string list;
+    for (const auto& m : missions) list += (list.empty() ? "" : ", ") + m;
+    errors.push_back("unknown mission '" + mission + "' (known: " + list + ")");
+    return false;
+  }
+  out = SimConfig{};
+  out.mission = mission;
+  const std::string mission_file = config_file.empty() ? config_dir + "/missions/" + mission + ".yaml" : config_file;
+  YAML::Node root;
+  std::string err;
+  if (!load_yaml_file(mission_file, root, err)) {
+    errors.push_back(err);
+    return false;
+  }
+  ParamOrigins origins{mission_file, {}};
+  std::vector<std::string> vehicle_sets;
+  for (const auto& s : sets) {
+    if (s.rfind("vehicle.", 0) == 0) {
+      vehicle_sets.push_back(s.substr(8));
+    } else if (!apply_override(root, s, origins, err)) {
+      errors.push_back(err);
+    }
+  }
+  read_params(root, origins, out, errors);
+
+  if (out.plant.step_s != 1e-3) {
+    errors.push_back(origins.where("plant.step_s") + ": key 'plant.step_s': must be 0.001 (the plant task runs on the 1 kHz base tick)");
+  }
+  const std::string vehicle_path = config_dir + "/vehicles/" + out.vehicle_file + ".yaml";
+  YAML::Node vroot;
+  if (!load_yaml_file(vehicle_path, vroot, err)) {
+    errors.push_back(err + " (vehicle_file '" + out.vehicle_file + "' named in " + mission_file + ")");
+    return false;
+  }
+  ParamOrigins vorigins{vehicle_path, {}};
+  for (const auto& s : vehicle_sets) {
+    if (!apply_override(vroot, s, vorigins, err)) errors.push_back(err);
+  }
+  // Prefix the override origins so messages show the key as typed.
+  for (auto& [key, origin] : vorigins.overrides) origin.replace(0, 6, "--set vehicle.");
+  read_params(vroot, vorigins, out.vehicle, errors);
+  if (out.vehicle.f_max_N <= out.vehicle.f_min_N) {
+    errors.push_back(vehicle_path + ": key 'f_max_N': must be greater than f_min_N");
+  }
+  if (4.0 * out.vehicle.f_max_N <= out.vehicle.total_mass_kg() * 9.81) {
+    errors.push_back(vehicle_path + ": key 'f_max_N': four rotors cannot lift the vehicle's " +
+                     std::to_string(out.vehicle.total_mass_kg()) + " kg");
+  }
+  return errors.empty();
+}
+
+}  // namespace swiftlet::tasks

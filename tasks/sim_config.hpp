@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: Apache-2.0
+// Everything `swiftlet sim MISSION` is configured by: config/missions/MISSION.yaml (or --config),
+// the vehicle file it names (config/vehicles/NAME.yaml) and --set overrides (`vehicle.*` keys go
+// to the vehicle file). Parsed once, all errors collected, before anything runs.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/msg/vehicle.hpp"
+#include "pipelines/control/position_controller.hpp"
+#include "pipelines/control/rate_controller.hpp"
+#include "pipelines/estimation/ekf.hpp"
+#include "pipelines/mission/hover_mission.hpp"
+#include "sim/imu_model.hpp"
+#include "sim/pose_sensor.hpp"
+#include "sim/quadrotor_plant.hpp"
+
+namespace swiftlet::tasks {
+
+struct SimConfig {
+  std::string mission;          // from the command line
+  std::string vehicle_file = "foldable_580g";
+  double duration_s = 60.0;     // time limit in sim time
+  sim::PlantParams plant;
+  sim::ImuModelParams imu;
+  sim::PoseSensorParams pose;
+  estimation::EkfParams ekf;
+  control::PositionControllerParams position_controller;
+  control::RateControllerParams rate_controller;
+  mission::HoverMissionParams hover;
+  msg::VehicleDescription vehicle;  // from the vehicle file
+
+  template <class V> void visit(V& v) {
+    v.text("vehicle_file", vehicle_file, "vehicle description in config/vehicles/, without .yaml");
+    v.num("duration_s", duration_s, 1.0, 3600.0, "sim-time limit of the run, s");
+    v.section("plant", plant);
+    v.section("imu", imu);
+    v.section("pose_sensor", pose);
+    v.section("ekf", ekf);
+    v.section("position_controller", position_controller);
+    v.section("rate_controller", rate_controller);
+    v.section("hover", hover);
+  }
+};
+
+// The missions `swiftlet sim` knows.
+const std::vector<std::string>& known_missions();
+
+// Loads the configuration; on failure returns false with one message per problem.
+bool load_sim_config(const std::string& config_dir, const std::string& mission, const std::string& config_file,
+                     const std::vector<std::string>& sets, SimConfig& out, std::vector<std::string>& errors);
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# Real recorded data lives beside the clone (../shared/data), never in the repo.
+set(SWIFTLET_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+
+# One test executable per folder, so a folder builds and runs alone.
+function(swiftlet_test name dir)
+  file(GLOB SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT SRC)
+    return()
+  endif()
+  add_executable(test_${name} ${SRC})
+  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main swiftlet_warnings)
+  target_compile_definitions(test_${name} PRIVATE
+    SWIFTLET_DATA_DIR="${SWIFTLET_DATA_DIR}"
+    SWIFTLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWIFTLET_BINARY="$<TARGET_FILE:swiftlet>")
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+swiftlet_test(core unit/core swiftlet_core)
+swiftlet_test(control unit/control swiftlet_control)
+swiftlet_test(estimation unit/estimation swiftlet_estimation)
+swiftlet_test(planning unit/planning swiftlet_planning swiftlet_mission)
+swiftlet_test(sim unit/sim swiftlet_sim swiftlet_control)
+swiftlet_test(tasks unit/tasks swiftlet_tasks)
+swiftlet_test(integration integration swiftlet_tasks nlohmann_json::nlohmann_json)
+if(TARGET test_integration)
+  add_dependencies(test_integration swiftlet)
+endif()
+
+file(GLOB BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(BENCH_SRC)
+add_executable(swiftlet_bench ${BENCH_SRC})
+target_link_libraries(swiftlet_bench PRIVATE swiftlet_tasks benchmark::benchmark_main swiftlet_warnings)
+endif()

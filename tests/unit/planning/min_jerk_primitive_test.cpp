@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "pipelines/planning/min_jerk_primitive.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/msg/reference_sampling.hpp"
+
+namespace swiftlet::planning {
+namespace {
+
+AxisState3 random_state(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  AxisState3 s;
+  s.p = {u(rng), u(rng), u(rng)};
+  s.v = {u(rng), u(rng), u(rng)};
+  s.a = {u(rng), u(rng), u(rng)};
+  return s;
+}
+
+TEST(MinJerkPrimitive, MeetsBoundaryConditionsExactly) {
+  std::mt19937_64 rng(42);
+  for (int i = 0; i < 100; ++i) {
+    const AxisState3 a = random_state(rng), b = random_state(rng);
+    const double T = 0.3 + 0.05 * i;
+    const MinJerkPrimitive m(a, b, T);
+    EXPECT_LT((m.position(0) - a.p).norm(), 1e-12);
+    EXPECT_LT((m.velocity(0) - a.v).norm(), 1e-12);
+    EXPECT_LT((m.acceleration(0) - a.a).norm(), 1e-12);
+    const double scale = 1.0 + b.p.norm() + b.v.norm() + b.a.norm();
+    EXPECT_LT((m.position(T) - b.p).norm(), 1e-9 * scale);
+    EXPECT_LT((m.velocity(T) - b.v).norm(), 1e-9 * scale);
+    EXPECT_LT((m.acceleration(T) - b.a).norm(), 1e-9 * scale);
+  }
+}
+
+TEST(MinJerkPrimitive, DerivativesAreConsistentAndCostIsMeanSquaredJerk) {
+  std::mt19937_64 rng(7);
+  const AxisState3 a = random_state(rng), b = random_state(rng);
+  const double T = 1.7;
+  const MinJerkPrimitive m(a, b, T);
+  const double h = 1e-5;
+  for (double t = 0.1; t < T; t += 0.2) {
+    EXPECT_NEAR(((m.position(t + h) - m.position(t - h)) / (2 * h) - m.velocity(t)).norm(), 0.0, 1e-6);
+    EXPECT_NEAR(((m.velocity(t + h) - m.velocity(t - h)) / (2 * h) - m.acceleration(t)).norm(), 0.0, 1e-6);
+    EXPECT_NEAR(((m.acceleration(t + h) - m.acceleration(t - h)) / (2 * h) - m.jerk(t)).norm(), 0.0, 1e-5);
+  }
+  // J of DESIGN §8 is the time integral of the squared jerk divided by T... check against quadrature.
+  const int n = 20000;
+  double integral = 0.0;
+  for (int i = 0; i < n; ++i) integral += m.jerk((i + 0.5) * T / n).squaredNorm() * T / n;
+  EXPECT_NEAR(m.jerk_cost(), integral / T, 1e-6 * integral);
+}
+
+TEST(MinJerkPrimitive, SegmentSamplingMatchesPrimitive) {
+  std::mt19937_64 rng(3);
+  const AxisState3 a = random_state(rng), b = random_state(rng);
+  const MinJerkPrimitive m(a, b, 2.0);
+  const int64_t t0 = 5'000'000'000;
+  const msg::ReferenceSegment seg = to_segment(m, t0, 0.1, 0.5, true);
+  for (double t = 0.0; t <= 2.0; t += 0.25) {
+    const msg::ReferenceState r = msg::sample(seg, t0 + static_cast<int64_t>(t * 1e9));
+    EXPECT_LT((r.p_W - m.position(t)).norm(), 1e-9);
+    EXPECT_LT((r.v_W - m.velocity(t)).norm(), 1e-9);
+    EXPECT_LT((r.a_W - m.acceleration(t)).norm(), 1e-9);
+    EXPECT_LT((r.j_W - m.jerk(t)).norm(), 1e-8);
+    EXPECT_NEAR(r.yaw_rad, 0.1 + 0.4 * t / 2.0, 1e-12);
+  }
+  // Past the end the end point is held at rest.
+  const msg::ReferenceState after = msg::sample(seg, t0 + 3'000'000'000);
+  EXPECT_LT((after.p_W - m.position(2.0)).norm(), 1e-9);
+  EXPECT_EQ(after.v_W.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace swiftlet::planning

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: Apache-2.0
+// Every mission file in config/ loads without errors with the vehicle it names, and what it
+// loads is what the file says (a key silently ignored would show here).
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "tasks/sim_config.hpp"
+
+namespace swiftlet::tasks {
+namespace {
+
+const std::string kConfigDir = std::string(SWIFTLET_SOURCE_DIR) + "/config";
+
+TEST(ConfigFiles, EveryKnownMissionLoads) {
+  for (const auto& mission : known_missions()) {
+    SimConfig cfg;
+    std::vector<std::string> errors;
+    EXPECT_TRUE(load_sim_config(kConfigDir, mission, "", {}, cfg, errors)) << mission;
+    for (const auto& e : errors) ADD_FAILURE() << e;
+  }
+}
+
+TEST(ConfigFiles, EveryMissionFileIsAKnownMission) {
+  for (const auto& entry : std::filesystem::directory_iterator(kConfigDir + "/missions")) {
+    const std::string name = entry.path().stem().string();
+    const auto& known = known_missions();
+    EXPECT_NE(std::find(known.begin(), known.end(), name), known.end()) << entry.path();
+  }
+}
+
+TEST(ConfigFiles, FoldableVehicleMatchesThesis) {
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(load_sim_config(kConfigDir, "hover", "", {}, cfg, errors));
+  EXPECT_EQ(cfg.vehicle.name, "foldable_580g");
+  EXPECT_NEAR(cfg.vehicle.total_mass_kg(), 0.580, 1e-9);  // E.4.1: 580 g take-off weight
+  // 47 cm tip-to-tip diagonal in X (E.4.1): rotor axis at sqrt(2)·l + b from the centre.
+  const double diagonal = 2.0 * (std::sqrt(2.0) * cfg.vehicle.l_pivot_m + cfg.vehicle.b_arm_m + cfg.vehicle.r_rot_m);
+  EXPECT_NEAR(diagonal, 0.47, 0.005);
+}
+
+TEST(ConfigFiles, OverridesApplyAndVehicleOverridesReachTheVehicle) {
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(load_sim_config(kConfigDir, "hover", "", {"hover.hover_time_s=2.5", "vehicle.alpha_s=0.05"}, cfg,
+                              errors));
+  EXPECT_EQ(cfg.hover.hover_time_s, 2.5);
+  EXPECT_EQ(cfg.vehicle.alpha_s, 0.05);
+}
+
+TEST(ConfigFiles, ErrorsAreAllCollected) {
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(load_sim_config(kConfigDir, "hover", "", {"hover.nope=1", "ekf.max_delay_s=abc", "vehicle.typo=3"},
+                               cfg, errors));
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_NE(errors[0].find("hover.nope"), std::string::npos);
+  EXPECT_NE(errors[1].find("ekf.max_delay_s"), std::string::npos);
+  EXPECT_NE(errors[2].find("--set vehicle.typo=3"), std::string::npos) << errors[2];
+}
+
+}  // namespace
+}  // namespace swiftlet::tasks
