@@ -35,7 +35,7 @@ void Histogram::record(int64_t value) {
     max_ = std::max(max_, value);
   }
   ++count_;
-  sum_ += value;
+  sum_ += static_cast<double>(value);
 }
 
 int64_t Histogram::quantile(double q) const {
@@ -45,7 +45,10 @@ int64_t Histogram::quantile(double q) const {
   uint64_t seen = 0;
   for (int b = 0; b < kBuckets; ++b) {
     seen += buckets_[static_cast<size_t>(b)];
-    if (seen >= std::max<uint64_t>(rank, 1)) return std::clamp(bucket_upper(b), min_, max_);
+    if (seen >= std::max<uint64_t>(rank, 1)) {
+      // The top bucket is open-ended: everything beyond the last octave lands there.
+      return b == kBuckets - 1 ? max_ : std::clamp(bucket_upper(b), min_, max_);
+    }
   }
   return max_;
 }

@@ -19,7 +19,7 @@ class Histogram {
   uint64_t count() const { return count_; }
   int64_t max() const { return count_ ? max_ : 0; }
   int64_t min() const { return count_ ? min_ : 0; }
-  double mean() const { return count_ ? static_cast<double>(sum_) / static_cast<double>(count_) : 0.0; }
+  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
   // Value at quantile q in [0, 1] (upper edge of the bucket, clamped to the exact max).
   int64_t quantile(double q) const;
   void merge(const Histogram& other);
@@ -31,7 +31,7 @@ class Histogram {
  private:
   std::array<uint64_t, kBuckets> buckets_{};
   uint64_t count_ = 0;
-  int64_t sum_ = 0;
+  double sum_ = 0.0;  // double: an int64 sum of ns values could overflow in a long run
   int64_t min_ = 0;
   int64_t max_ = 0;
 };

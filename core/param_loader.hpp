@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <algorithm>
 #include <type_traits>
 #include <vector>
 
@@ -20,9 +21,17 @@ namespace swiftlet {
 struct ParamOrigins {
   std::string file;
   std::map<std::string, std::string> overrides;  // key path -> origin text
+  // The override that set `path` or any section containing it ("a.b[2]" -> "a.b" -> "a").
   std::string where(const std::string& path) const {
-    const auto it = overrides.find(path);
-    return it != overrides.end() ? it->second : file;
+    std::string key = path.substr(0, path.find('['));
+    while (!key.empty()) {
+      const auto it = overrides.find(key);
+      if (it != overrides.end()) return it->second;
+      const auto dot = key.rfind('.');
+      if (dot == std::string::npos) break;
+      key.resize(dot);
+    }
+    return file;
   }
 };
 
@@ -155,18 +164,15 @@ class YamlParamReader {
                       (v.IsSequence() ? " of " + std::to_string(v.size()) : ""));
       return;
     }
-    double tmp[16];
-    for (int i = 0; i < n && i < 16; ++i) {
-      double x = 0;
-      if (!v[static_cast<size_t>(i)].IsScalar() || !YAML::convert<double>::decode(v[static_cast<size_t>(i)], x) ||
-          !(x >= lo && x <= hi)) {
-        error(path + "[" + std::to_string(i) + "]", "expected a number in " + range(lo, hi) + ", got " +
-                                                        show(v[static_cast<size_t>(i)]));
+    // Validate every element before writing any, so a bad list leaves the default intact.
+    std::vector<double> tmp(static_cast<size_t>(n));
+    for (size_t i = 0; i < tmp.size(); ++i) {
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], tmp[i]) || !(tmp[i] >= lo && tmp[i] <= hi)) {
+        error(path + "[" + std::to_string(i) + "]", "expected a number in " + range(lo, hi) + ", got " + show(v[i]));
         return;
       }
-      tmp[i] = x;
     }
-    for (int i = 0; i < n; ++i) data[i] = tmp[i];
+    std::copy(tmp.begin(), tmp.end(), data);
   }
 
   static std::string range(double lo, double hi) {

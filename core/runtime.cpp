@@ -147,7 +147,8 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
     e.has_run = true;
     release += p.period_ns;
     if (end > release) {  // skip releases that already passed rather than bursting
-      const int64_t behind = (end - release) / p.period_ns + 1;
+      const int64_t last = std::min(end, end_abs_ns);
+      const int64_t behind = last > release ? (last - release) / p.period_ns + 1 : 0;
       e.stats.missed += static_cast<uint64_t>(behind);
       release += behind * p.period_ns;
     }
@@ -179,32 +180,83 @@ void RealtimeRuntime::run_on_data(Entry& e, int64_t end_abs_ns) {
   }
 }
 
+namespace {
+
+struct ThreadStart {
+  RealtimeRuntime* runtime;
+  void (*body)(RealtimeRuntime*, RuntimeBase::Entry*);
+  RuntimeBase::Entry* entry;
+};
+
+void* thread_main(void* arg) {
+  auto* start = static_cast<ThreadStart*>(arg);
+  start->body(start->runtime, start->entry);
+  return nullptr;
+}
+
+}  // namespace
+
+void RealtimeRuntime::thread_body(RealtimeRuntime* self, Entry* e) {
+  self->enter_realtime(e->task->spec());
+  self->ready_.fetch_add(1, std::memory_order_release);
+  // Wait for the release time set once every thread is up (and memory is locked).
+  int64_t start = 0;
+  while ((start = self->start_abs_ns_.load(std::memory_order_acquire)) == 0) {
+    if (self->done_.load(std::memory_order_acquire)) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  if (std::holds_alternative<Periodic>(e->task->spec().trigger)) {
+    self->run_periodic(*e, start, self->end_abs_ns_);
+  } else {
+    self->run_on_data(*e, self->end_abs_ns_);
+  }
+}
+
 void RealtimeRuntime::run_for(int64_t duration_ns, const std::atomic<bool>& stop) {
+  done_.store(false);
+  ready_.store(0);
+  start_abs_ns_.store(0);
+  auto& entries = mutable_entries();
+  // pthreads rather than std::thread: real-time threads get small, fixed stacks, so locking all
+  // memory stays within RLIMIT_MEMLOCK and no 8 MB default stack is faulted in mid-flight.
+  constexpr size_t kStackBytes = 512 * 1024;
+  std::vector<ThreadStart> starts(entries.size());
+  std::vector<pthread_t> threads;
+  threads.reserve(entries.size());
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, kStackBytes);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    starts[i] = ThreadStart{this, &RealtimeRuntime::thread_body, &entries[i]};
+    pthread_t t{};
+    const int rc = pthread_create(&t, &attr, &thread_main, &starts[i]);
+    if (rc != 0) {
+      done_.store(true, std::memory_order_release);
+      for (pthread_t& started : threads) pthread_join(started, nullptr);
+      pthread_attr_destroy(&attr);
+      throw std::runtime_error("real-time runtime: cannot start thread for task '" + entries[i].task->spec().name +
+                               "': " + std::strerror(rc));
+    }
+    threads.push_back(t);
+  }
+  pthread_attr_destroy(&attr);
+  while (ready_.load(std::memory_order_acquire) < static_cast<int>(threads.size())) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  // Lock after the threads exist, so their stacks are locked as current pages.
   memory_locked_ = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   if (!memory_locked_) spdlog::warn("mlockall failed ({}): pages may fault in flight", std::strerror(errno));
-  done_.store(false);
-  // Start on a whole base tick a little in the future so every thread is up before release.
+  // Release on a whole base tick shortly ahead, now that every thread is waiting.
   const int64_t base = base_tick_ns();
-  const int64_t start = ((monotonic_now_ns() + 20 * kNsPerMs) / base + 1) * base;
+  const int64_t start = ((monotonic_now_ns() + 2 * kNsPerMs) / base + 1) * base;
   clock_.reset_epoch(start);
-  const int64_t end = start + duration_ns;
-  std::vector<std::thread> threads;
-  threads.reserve(mutable_entries().size());
-  for (Entry& e : mutable_entries()) {
-    threads.emplace_back([this, &e, start, end] {
-      enter_realtime(e.task->spec());
-      if (std::holds_alternative<Periodic>(e.task->spec().trigger)) {
-        run_periodic(e, start, end);
-      } else {
-        run_on_data(e, end);
-      }
-    });
-  }
+  end_abs_ns_ = start + duration_ns;
+  start_abs_ns_.store(start, std::memory_order_release);
   // The supervising thread is not real-time: it only watches for the end or a stop request.
-  while (monotonic_now_ns() < end && !stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (monotonic_now_ns() < end_abs_ns_ && !stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   done_.store(true, std::memory_order_release);
-  for (Entry& e : mutable_entries()) e.task->wakeup().notify();
-  for (std::thread& t : threads) t.join();
+  for (Entry& e : entries) e.task->wakeup().notify();
+  for (pthread_t& t : threads) pthread_join(t, nullptr);
   if (memory_locked_) munlockall();
 }
 

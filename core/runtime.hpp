@@ -69,7 +69,11 @@ class RealtimeRuntime final : public RuntimeBase {
   void run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_abs_ns);
   void run_on_data(Entry& e, int64_t end_abs_ns);
   void enter_realtime(const TaskSpec& spec);
+  static void thread_body(RealtimeRuntime* self, Entry* e);
   MonotonicClock& clock_;
+  std::atomic<int> ready_{0};
+  std::atomic<int64_t> start_abs_ns_{0};
+  int64_t end_abs_ns_ = 0;
   std::atomic<bool> done_{false};
   std::atomic<bool> fifo_granted_{true};
   std::atomic<bool> warned_{false};
