@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+// Flatness-based position controller (DESIGN §8, thesis refs [41,44,110]), 100 Hz: state estimate
+// and flat-output reference in, mass-normalized collective thrust and body rates out for the rate
+// loop. a_des = a_ref + K_p e_p + K_v e_v - g (tilt limited), thrust direction and yaw give the
+// desired attitude; body rates = tilt-prioritized attitude-error feedback + jerk feed-forward.
+#pragma once
+#include <Eigen/Core>
+
+#include "core/msg/commands.hpp"
+#include "core/msg/reference.hpp"
+#include "core/msg/state_estimate.hpp"
+
+namespace swiftlet::control {
+
+struct PositionControllerParams {
+  Eigen::Vector3d k_p = Eigen::Vector3d(6.0, 6.0, 8.0);  // 1/s²
+  Eigen::Vector3d k_v = Eigen::Vector3d(4.0, 4.0, 5.0);  // 1/s
+  double k_tilt = 8.0;  // 1/s
+  double k_yaw = 3.0;   // 1/s
+  double c_min_mps2 = 2.0;
+  double c_max_mps2 = 25.0;  // 4 x 4 N on 0.58 kg is 27.6 m/s²; keep some torque authority
+  double max_tilt_rad = 0.8;
+  double max_rate_radps = 8.0;
+
+  template <class V> void visit(V& v) {
+    v.num("k_p", k_p, 0.0, 100.0, "position error gain per world axis, 1/s^2");
+    v.num("k_v", k_v, 0.0, 100.0, "velocity error gain per world axis, 1/s");
+    v.num("k_tilt", k_tilt, 0.0, 100.0, "tilt (roll/pitch) attitude error gain, 1/s");
+    v.num("k_yaw", k_yaw, 0.0, 100.0, "yaw attitude error gain, 1/s");
+    v.num("c_min_mps2", c_min_mps2, 0.0, 50.0, "minimum mass-normalized collective thrust, m/s^2");
+    v.num("c_max_mps2", c_max_mps2, 1.0, 100.0, "maximum mass-normalized collective thrust, m/s^2");
+    v.num("max_tilt_rad", max_tilt_rad, 0.05, 1.5, "maximum commanded tilt from vertical, rad");
+    v.num("max_rate_radps", max_rate_radps, 0.1, 50.0,
+          "maximum commanded roll/pitch rate magnitude and yaw rate, rad/s");
+  }
+};
+
+msg::RateThrustCommand position_control(const msg::StateEstimate& x,
+                                        const msg::ReferenceState& ref,
+                                        const PositionControllerParams& p);
+
+}  // namespace swiftlet::control
