@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Every mission file in config/ loads without errors with the vehicle it names, and what it
 // loads is what the file says (a key silently ignored would show here).
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -55,9 +56,12 @@ TEST(ConfigFiles, ErrorsAreAllCollected) {
   EXPECT_FALSE(load_sim_config(kConfigDir, "hover", "", {"hover.nope=1", "ekf.max_delay_s=abc", "vehicle.typo=3"},
                                cfg, errors));
   ASSERT_EQ(errors.size(), 3u);
-  EXPECT_NE(errors[0].find("hover.nope"), std::string::npos);
-  EXPECT_NE(errors[1].find("ekf.max_delay_s"), std::string::npos);
-  EXPECT_NE(errors[2].find("--set vehicle.typo=3"), std::string::npos) << errors[2];
+  auto mentioned = [&](const std::string& what) {
+    return std::any_of(errors.begin(), errors.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(mentioned("--set hover.nope=1: key 'hover.nope': unknown key"));
+  EXPECT_TRUE(mentioned("--set ekf.max_delay_s=abc: key 'ekf.max_delay_s': expected a number"));
+  EXPECT_TRUE(mentioned("--set vehicle.typo=3: key 'typo': unknown key"));
 }
 
 }  // namespace
