@@ -15,9 +15,11 @@ constexpr int64_t kMs = 1'000'000;
 msg::ImuSample imu_at(int64_t stamp_ns) {
   msg::ImuSample imu;
   imu.header.stamp_ns = stamp_ns;
-  // Hovering while yawing: the state stays bounded however many iterations run.
+  // Hovering still: the state stays bounded however many iterations run, and a pose taken from
+  // the newest estimate is also consistent with the state 20 ms ago (the cost does not depend
+  // on the values).
   imu.f_B = Eigen::Vector3d(0.0, 0.0, 9.81);
-  imu.omega_B = Eigen::Vector3d(0.0, 0.0, 0.3);
+  imu.omega_B = Eigen::Vector3d::Zero();
   return imu;
 }
 
