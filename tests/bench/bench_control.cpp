@@ -7,30 +7,14 @@
 #include "pipelines/control/morphology_model.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "pipelines/control/rate_lqr.hpp"
+#include "../unit/control/test_vehicle.hpp"
 
 namespace {
 
 using swiftlet::control::Matrix63d;
 using swiftlet::control::Matrix6d;
 
-swiftlet::msg::VehicleDescription bench_vehicle() {
-  swiftlet::msg::VehicleDescription v;
-  v.m_body_kg = 0.446;
-  v.l_body_m = 0.09;
-  v.h_body_m = 0.04;
-  v.m_arm_kg = 0.01;
-  v.l_pivot_m = 0.04;
-  v.b_arm_m = 0.115;
-  v.w_arm_m = 0.015;
-  v.h_arm_m = 0.008;
-  v.m_mot_kg = 0.019;
-  v.r_mot_m = 0.0115;
-  v.h_mot_m = 0.015;
-  v.m_rot_kg = 0.0045;
-  v.r_rot_m = 0.0635;
-  v.h_rot_m = 0.005;
-  return v;
-}
+swiftlet::msg::VehicleDescription bench_vehicle() { return swiftlet::control::test::foldable_vehicle(); }
 
 struct Problem {
   Matrix6d A;
