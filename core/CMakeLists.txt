@@ -3,7 +3,9 @@ add_library(swiftlet_core_msg INTERFACE)
 target_include_directories(swiftlet_core_msg INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(swiftlet_core_msg INTERFACE Eigen3::Eigen)
 
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+find_package(ZLIB REQUIRED)
+# core and its sub-folders (mcap/, trace/); core/msg is header-only.
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(swiftlet_core STATIC ${CORE_SOURCES})
 target_link_libraries(swiftlet_core PUBLIC swiftlet_core_msg Boost::boost yaml-cpp spdlog::spdlog
-                      Threads::Threads PRIVATE swiftlet_warnings)
+                      nlohmann_json::nlohmann_json Threads::Threads PRIVATE ZLIB::ZLIB swiftlet_warnings)

@@ -6,25 +6,35 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libsimbody-dev
+  libsimbody-dev zlib1g-dev
+  nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
+# npm ships inside some nodejs builds (NodeSource); Debian's separate npm package conflicts with
+# those, so it is only installed when no npm command exists.
 missing=()
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
+  echo "install-deps: all ${#PACKAGES[@]} Debian packages present"
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    SUDO="sudo"
+  fi
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  SUDO="sudo"
+# npm packages used by tests (the official MCAP reader), into the project's own folder.
+here="$(cd "$(dirname "$0")" && pwd)"
+if [ -f "$here/mcap-check/package-lock.json" ] && [ ! -d "$here/mcap-check/node_modules/@mcap/core" ]; then
+  echo "install-deps: npm ci in tools/mcap-check"
+  npm ci --prefix "$here/mcap-check" --no-audit --no-fund --loglevel=error
 fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
