@@ -4,6 +4,7 @@
 // allocation-free and lock-free-friendly (one writer); readers take a snapshot after the run.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace swiftlet {
@@ -25,6 +26,7 @@ class Histogram {
   void merge(const Histogram& other);
   void clear() { *this = Histogram{}; }
 
+  uint64_t bucket_count(int bucket) const { return buckets_[static_cast<std::size_t>(bucket)]; }
   static int bucket_of(int64_t value);
   static int64_t bucket_upper(int bucket);
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 namespace swiftlet {
@@ -247,6 +248,47 @@ class ParamPrinter {
   std::string prefix_;
   std::vector<std::string> lines_;
 };
+
+// Writes every parameter into a JSON object (exact doubles). JSON is YAML, so a dump of it reads
+// back through read_params() unchanged: this is how a recording carries its configuration.
+class ParamJsonWriter {
+ public:
+  explicit ParamJsonWriter(nlohmann::json& out) : out_(out) { out_ = nlohmann::json::object(); }
+  template <class T>
+  void num(const char* key, const T& member, double, double, const char*) {
+    if constexpr (std::is_arithmetic_v<T>) {
+      out_[key] = member;
+    } else {
+      nlohmann::json list = nlohmann::json::array();
+      for (int i = 0; i < static_cast<int>(std::size(member)); ++i) list.push_back(member[i]);
+      out_[key] = list;
+    }
+  }
+  void flag(const char* key, const bool& member, const char*) { out_[key] = member; }
+  void text(const char* key, const std::string& member, const char*) { out_[key] = member; }
+  template <class E>
+  void choice(const char* key, const E& member, std::initializer_list<std::pair<const char*, E>> choices, const char*) {
+    for (const auto& [name, value] : choices) {
+      if (value == member) out_[key] = name;
+    }
+  }
+  template <class P>
+  void section(const char* key, P& sub) {
+    ParamJsonWriter child(out_[key]);
+    sub.visit(child);
+  }
+
+ private:
+  nlohmann::json& out_;
+};
+
+template <class P>
+nlohmann::json params_to_json(P& params) {
+  nlohmann::json j;
+  ParamJsonWriter writer(j);
+  params.visit(writer);
+  return j;
+}
 
 template <class P>
 std::vector<std::string> print_params(P& params) {

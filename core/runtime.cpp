@@ -16,6 +16,7 @@
 
 #include "core/clock.hpp"
 #include "core/time.hpp"
+#include "core/trace/tracer.hpp"
 
 namespace swiftlet {
 
@@ -38,6 +39,25 @@ void RuntimeBase::add(Task& task) {
   const auto pos = std::find_if(entries_.begin(), entries_.end(),
                                 [&](const Entry& e) { return e.task->spec().priority < spec.priority; });
   entries_.insert(pos, entry);
+  if (tracer_ != nullptr) attach_trace(task);
+}
+
+void RuntimeBase::attach_trace(Task& task) {
+  const std::string& name = task.spec().name;
+  const uint16_t track = tracer_->add_track(name);
+  task.task_trace().attach(&tracer_->buffer(track), track, trace::intern(name));
+}
+
+void RuntimeBase::set_tracer(trace::Tracer* tracer) {
+  if (tracer == tracer_) return;
+  tracer_ = tracer;
+  for (Entry& e : entries_) {
+    if (tracer_ != nullptr) {
+      attach_trace(*e.task);
+    } else {
+      e.task->task_trace().attach(nullptr, 0, 0);
+    }
+  }
 }
 
 const TaskStats* RuntimeBase::stats(const std::string& task_name) const {
@@ -54,10 +74,16 @@ LockstepRuntime::LockstepRuntime(VirtualClock& clock, int64_t base_tick_ns)
 void LockstepRuntime::run_entry(Entry& e, int64_t t_ns) {
   Tick tick{t_ns, e.has_run ? t_ns - e.last_run_ns : 0, e.stats.runs};
   // Lockstep measures the step's CPU time: on a shared machine, being preempted by another
-  // process is not the task's cost and must not count as an overrun.
+  // process is not the task's cost and must not count as an overrun. The trace wants wall time
+  // (one time base with the real-time runtime and across tasks), read outside the CPU-time
+  // window so the slice encloses it; untraced, the cost is one branch.
+  trace::TaskTrace& tr = e.task->task_trace();
+  const bool traced = tr.active();
+  if (traced) tr.begin_slice(monotonic_now_ns());
   const int64_t c0 = thread_cpu_now_ns();
   e.task->step(tick);
   const int64_t exec = thread_cpu_now_ns() - c0;
+  if (traced) tr.end_slice(monotonic_now_ns());
   e.stats.exec_ns.record(exec);
   e.stats.lateness_ns.record(0);
   const int64_t budget = budget_of(e.task->spec());
@@ -130,6 +156,7 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
   const auto& p = std::get<Periodic>(e.task->spec().trigger);
   const int64_t budget = budget_of(e.task->spec());
   int64_t release = start_abs_ns + p.offset_ns;
+  trace::TaskTrace& tr = e.task->task_trace();
   while (!done_.load(std::memory_order_relaxed) && release < end_abs_ns) {
     const timespec ts = to_timespec(release);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
@@ -137,8 +164,11 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
     const int64_t wake = monotonic_now_ns();
     const int64_t now = wake - clock_.epoch_ns();
     Tick tick{now, e.has_run ? now - e.last_run_ns : 0, e.stats.runs};
+    // The slice reuses the wake and end timestamps the statistics take anyway.
+    if (tr.active()) tr.begin_slice(wake);
     e.task->step(tick);
     const int64_t end = monotonic_now_ns();
+    if (tr.active()) tr.end_slice(end);
     e.stats.lateness_ns.record(wake - release);
     e.stats.exec_ns.record(end - wake);
     if (end - wake > budget) ++e.stats.overruns;
@@ -157,6 +187,7 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
 
 void RealtimeRuntime::run_on_data(Entry& e, int64_t end_abs_ns) {
   const int64_t budget = budget_of(e.task->spec());
+  trace::TaskTrace& tr = e.task->task_trace();
   while (!done_.load(std::memory_order_relaxed) && monotonic_now_ns() < end_abs_ns) {
     const uint32_t seen = e.task->wakeup().generation();
     if (!e.task->has_input()) {
@@ -169,8 +200,11 @@ void RealtimeRuntime::run_on_data(Entry& e, int64_t end_abs_ns) {
     const int64_t wake = monotonic_now_ns();
     const int64_t now = wake - clock_.epoch_ns();
     Tick tick{now, e.has_run ? now - e.last_run_ns : 0, e.stats.runs};
+    if (tr.active()) tr.begin_slice(wake);
     e.task->step(tick);
-    const int64_t exec = monotonic_now_ns() - wake;
+    const int64_t end = monotonic_now_ns();
+    if (tr.active()) tr.end_slice(end);
+    const int64_t exec = end - wake;
     e.stats.exec_ns.record(exec);
     e.stats.lateness_ns.record(0);
     if (budget > 0 && exec > budget) ++e.stats.overruns;

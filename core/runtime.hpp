@@ -11,6 +11,10 @@
 
 namespace swiftlet {
 
+namespace trace {
+class Tracer;
+}
+
 class RuntimeBase {
  public:
   struct Entry {
@@ -29,18 +33,26 @@ class RuntimeBase {
   const std::vector<Entry>& entries() const { return entries_; }
   const TaskStats* stats(const std::string& task_name) const;
   int64_t base_tick_ns() const { return base_tick_ns_; }
+  // Wiring time, not while running: with a tracer every task execution is recorded as a slice
+  // on the task's own track (added to the tracer now for the tasks already added, at add() for
+  // later ones); nullptr detaches. Without a tracer the runtimes take no extra timestamps.
+  void set_tracer(trace::Tracer* tracer);
+  trace::Tracer* tracer() const { return tracer_; }
 
  protected:
   std::vector<Entry>& mutable_entries() { return entries_; }
 
  private:
+  void attach_trace(Task& task);
   int64_t base_tick_ns_;
   std::vector<Entry> entries_;
+  trace::Tracer* tracer_ = nullptr;
 };
 
 // Deterministic virtual-time runtime (simulation, replay, tests). At every base tick the due
 // periodic tasks run in priority order, then on-data tasks whose inputs hold data. Execution
-// time is the step's thread CPU time; lateness is zero by construction.
+// time is the step's thread CPU time; lateness is zero by construction. Trace slices are wall
+// time (read only when a tracer is attached) around the CPU-time measurement.
 class LockstepRuntime final : public RuntimeBase {
  public:
   LockstepRuntime(class VirtualClock& clock, int64_t base_tick_ns);

@@ -5,9 +5,12 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include "core/histogram.hpp"
+#include "core/trace/name_table.hpp"
+#include "core/trace/task_trace.hpp"
 #include "core/wakeup.hpp"
 
 namespace swiftlet {
@@ -42,9 +45,21 @@ class Task {
   virtual bool has_input() const { return false; }
   // On-data tasks: the Wakeup their input channels notify (set on the channels at wiring).
   Wakeup& wakeup() { return wakeup_; }
+  // The runtime's handle on this task's trace track (RuntimeBase::set_tracer attaches it).
+  trace::TaskTrace& task_trace() { return trace_; }
+
+ protected:
+  // Records a pipeline stage of sample `trace_id` inside the current execution's trace slice
+  // (DESIGN §4). One predictable branch when no tracer is attached; no clock read, no allocation.
+  void trace_stage(uint16_t stage_name_id, uint64_t trace_id) {
+    if (trace_.active()) trace_.stage(stage_name_id, trace_id);
+  }
+  // Wiring time (constructors, member initializers): the id of a stage name.
+  static uint16_t trace_name(std::string_view name) { return trace::intern(name); }
 
  private:
   Wakeup wakeup_;
+  trace::TaskTrace trace_;
 };
 
 // Execution statistics the runtime keeps per task (never the task itself).

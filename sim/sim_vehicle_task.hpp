@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/channel.hpp"
+#include "core/recorder.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
@@ -30,6 +31,7 @@ class SimVehicleTask final : public Task {
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   const PlantState& state() const { return plant_.state(); }
+  void record_to(Recorder::Topic<msg::StateEstimate>* truth) { rec_truth_ = truth; }
 
  private:
   TaskSpec spec_{"plant", Periodic{kNsPerMs, 0}, 99, -1, 0};
@@ -38,6 +40,7 @@ class SimVehicleTask final : public Task {
   PoseSensor& pose_;
   Channels ch_;
   uint64_t truth_seq_ = 0;
+  Recorder::Topic<msg::StateEstimate>* rec_truth_ = nullptr;
 };
 
 }  // namespace swiftlet::sim

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/controller_task.hpp"
 
+#include "core/clock.hpp"
 #include "core/msg/reference_sampling.hpp"
 
 namespace swiftlet::tasks {
 
 void ControllerTask::step(const Tick& tick) {
-  in_.estimate.pop_latest(estimate_);
+  const bool fresh = in_.estimate.pop_latest(estimate_);
   in_.reference.pop_latest(reference_);
   msg::RateThrustCommand cmd;
   if (reference_.armed && estimate_.valid) {
@@ -17,6 +18,8 @@ void ControllerTask::step(const Tick& tick) {
   cmd.header.trace_id = estimate_.header.trace_id;
   cmd.header.wall_ns = estimate_.header.wall_ns;
   out_.push(cmd);
+  if (fresh && estimate_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - estimate_.header.wall_ns);
+  if (rec_ != nullptr) rec_->push(tick.now_ns, cmd);
 }
 
 }  // namespace swiftlet::tasks

@@ -4,6 +4,8 @@
 // estimate → collective thrust + body rates for the rate loop. Disarmed until the mission arms.
 #pragma once
 #include "core/channel.hpp"
+#include "core/histogram.hpp"
+#include "core/recorder.hpp"
 #include "core/msg/commands.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
@@ -19,19 +21,23 @@ class ControllerTask final : public Task {
     Channel<msg::StateEstimate>& estimate;
     Channel<msg::ReferenceSegment>& reference;
   };
-  ControllerTask(const control::PositionControllerParams& params, Inputs in, Channel<msg::RateThrustCommand>& out)
-      : params_(params), in_(in), out_(out) {}
+  ControllerTask(const control::PositionControllerParams& params, Inputs in, Channel<msg::RateThrustCommand>& out,
+                 Histogram& imu_to_command_ns)
+      : params_(params), in_(in), out_(out), latency_(imu_to_command_ns) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
+  void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { rec_ = topic; }
 
  private:
   TaskSpec spec_{"controller", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
   control::PositionControllerParams params_;
   Inputs in_;
   Channel<msg::RateThrustCommand>& out_;
+  Histogram& latency_;
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
   uint64_t seq_ = 0;
+  Recorder::Topic<msg::RateThrustCommand>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/ekf_task.hpp"
 
+#include "core/clock.hpp"
+
 namespace swiftlet::tasks {
 
 void EkfTask::step(const Tick& tick) {
   msg::ImuSample imu;
+  bool fresh = false;
   while (in_.imu.pop(imu)) {
+    fresh = true;
     ekf_.propagate(imu);
     last_imu_ = imu.header;
   }
@@ -17,6 +21,8 @@ void EkfTask::step(const Tick& tick) {
   x.header.trace_id = last_imu_.trace_id;
   x.header.wall_ns = last_imu_.wall_ns;
   for (auto* ch : out_) ch->push(x);
+  if (fresh && last_imu_.wall_ns > 0) latency_.record(monotonic_now_ns() - last_imu_.wall_ns);
+  if (rec_ != nullptr) rec_->push(tick.now_ns, x);
 }
 
 }  // namespace swiftlet::tasks

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/histogram.hpp"
+#include "core/recorder.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
 #include "pipelines/estimation/ekf.hpp"
@@ -18,18 +20,21 @@ class EkfTask final : public Task {
     Channel<msg::ImuSample>& imu;
     Channel<msg::PoseMeasurement>& pose;
   };
-  EkfTask(estimation::Ekf& ekf, Inputs in, std::vector<Channel<msg::StateEstimate>*> out)
-      : ekf_(ekf), in_(in), out_(std::move(out)) {}
+  EkfTask(estimation::Ekf& ekf, Inputs in, std::vector<Channel<msg::StateEstimate>*> out, Histogram& imu_to_estimate_ns)
+      : ekf_(ekf), in_(in), out_(std::move(out)), latency_(imu_to_estimate_ns) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
+  void record_to(Recorder::Topic<msg::StateEstimate>* topic) { rec_ = topic; }
 
  private:
   TaskSpec spec_{"ekf", Periodic{4 * kNsPerMs, 0}, 80, -1, 0};
   estimation::Ekf& ekf_;
   Inputs in_;
   std::vector<Channel<msg::StateEstimate>*> out_;
+  Histogram& latency_;
   uint64_t seq_ = 0;
   msg::Header last_imu_;
+  Recorder::Topic<msg::StateEstimate>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

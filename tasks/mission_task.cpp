@@ -18,6 +18,8 @@ void MissionTask::step(const Tick& tick) {
   status.done = o.done;
   for (auto* ch : out_.reference) ch->push(ref);
   for (auto* ch : out_.status) ch->push(status);
+  if (rec_status_ != nullptr) rec_status_->push(tick.now_ns, status);
+  if (rec_reference_ != nullptr) rec_reference_->push(tick.now_ns, ref);
 }
 
 }  // namespace swiftlet::tasks

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/recorder.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
@@ -24,6 +25,10 @@ class MissionTask final : public Task {
       : mission_(params), estimate_in_(estimate), out_(std::move(out)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
+  void record_to(Recorder::Topic<msg::ReferenceSegment>* reference, Recorder::Topic<msg::MissionStatus>* status) {
+    rec_reference_ = reference;
+    rec_status_ = status;
+  }
 
  private:
   TaskSpec spec_{"mission", Periodic{20 * kNsPerMs, 0}, 50, -1, 0};
@@ -32,6 +37,8 @@ class MissionTask final : public Task {
   Outputs out_;
   msg::StateEstimate estimate_;
   uint64_t seq_ = 0;
+  Recorder::Topic<msg::ReferenceSegment>* rec_reference_ = nullptr;
+  Recorder::Topic<msg::MissionStatus>* rec_status_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -21,6 +21,7 @@ void RateLoopTask::step(const Tick& tick) {
   out.header.trace_id = imu_.header.trace_id;
   out.header.wall_ns = imu_.header.wall_ns;
   motors_.write(out);
+  if (rec_ != nullptr) rec_->push(tick.now_ns, out);
   if (fresh_imu && imu_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - imu_.header.wall_ns);
 }
 

@@ -4,6 +4,7 @@
 // imu→motor latency. Keeps flying the last command if the outer loop goes quiet.
 #pragma once
 #include "core/channel.hpp"
+#include "core/recorder.hpp"
 #include "core/histogram.hpp"
 #include "core/msg/commands.hpp"
 #include "core/msg/imu_sample.hpp"
@@ -25,6 +26,7 @@ class RateLoopTask final : public Task {
   RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors, Histogram& imu_to_motor_ns);
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
+  void record_to(Recorder::Topic<msg::MotorCommand>* topic) { rec_ = topic; }
 
  private:
   TaskSpec spec_{"rate_loop", Periodic{kNsPerMs, 0}, 90, -1, 0};
@@ -36,6 +38,7 @@ class RateLoopTask final : public Task {
   msg::RateThrustCommand command_;
   msg::StateEstimate estimate_;
   uint64_t seq_ = 0;
+  Recorder::Topic<msg::MotorCommand>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

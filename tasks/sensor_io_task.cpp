@@ -5,18 +5,20 @@
 
 namespace swiftlet::tasks {
 
-void SensorIoTask::step(const Tick& /*tick*/) {
+void SensorIoTask::step(const Tick& tick) {
   msg::ImuSample imu;
   while (imu_.read(imu)) {
     imu.header.trace_id = next_trace_id_++;
     imu.header.wall_ns = monotonic_now_ns();
     for (auto* ch : out_.imu) ch->push(imu);
+    if (rec_imu_ != nullptr) rec_imu_->push(tick.now_ns, imu);
   }
   msg::PoseMeasurement pose;
   while (pose_.read(pose)) {
     pose.header.trace_id = next_trace_id_++;
     pose.header.wall_ns = monotonic_now_ns();
     for (auto* ch : out_.pose) ch->push(pose);
+    if (rec_pose_ != nullptr) rec_pose_->push(tick.now_ns, pose);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/recorder.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
 #include "drivers/interfaces.hpp"
@@ -21,6 +22,10 @@ class SensorIoTask final : public Task {
   SensorIoTask(drivers::ImuSource& imu, drivers::PoseSource& pose, Outputs out) : imu_(imu), pose_(pose), out_(std::move(out)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
+  void record_to(Recorder::Topic<msg::ImuSample>* imu, Recorder::Topic<msg::PoseMeasurement>* pose) {
+    rec_imu_ = imu;
+    rec_pose_ = pose;
+  }
 
  private:
   TaskSpec spec_{"sensor_io", Periodic{kNsPerMs, 0}, 95, -1, 0};
@@ -28,6 +33,8 @@ class SensorIoTask final : public Task {
   drivers::PoseSource& pose_;
   Outputs out_;
   uint64_t next_trace_id_ = 1;
+  Recorder::Topic<msg::ImuSample>* rec_imu_ = nullptr;
+  Recorder::Topic<msg::PoseMeasurement>* rec_pose_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -12,6 +12,61 @@ const std::vector<std::string>& known_missions() {
   return kMissions;
 }
 
+namespace {
+
+void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::vector<std::string>& errors) {
+  if (cfg.plant.step_s != 1e-3) {
+    errors.push_back(origins.where("plant.step_s") +
+                     ": key 'plant.step_s': must be 0.001 (the plant task runs on the 1 kHz base tick)");
+  }
+}
+
+void check_vehicle(const msg::VehicleDescription& v, const ParamOrigins& origins, std::vector<std::string>& errors) {
+  if (v.f_max_N <= v.f_min_N) errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': must exceed f_min_N");
+  if (4.0 * v.f_max_N <= v.total_mass_kg() * 9.81) {
+    errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': four rotors cannot lift the vehicle's " +
+                     std::to_string(v.total_mass_kg()) + " kg");
+  }
+}
+
+}  // namespace
+
+nlohmann::json sim_config_to_json(const SimConfig& cfg) {
+  SimConfig copy = cfg;
+  return {{"mission", cfg.mission}, {"config", params_to_json(copy)}, {"vehicle", params_to_json(copy.vehicle)}};
+}
+
+bool sim_config_from_json(const nlohmann::json& j, const std::string& origin, const std::vector<std::string>& sets,
+                          SimConfig& out, std::vector<std::string>& errors) {
+  if (!j.is_object() || !j.contains("mission") || !j["mission"].is_string() || !j.contains("config") ||
+      !j.contains("vehicle")) {
+    errors.push_back(origin + ": expected {mission, config, vehicle}");
+    return false;
+  }
+  out = SimConfig{};
+  out.mission = j["mission"].get<std::string>();
+  ParamOrigins origins{origin, {}};
+  // JSON is YAML: the recorded parameters read back through the same validated loader, with
+  // --set overrides applied on top exactly as for `swiftlet sim` ("vehicle." keys included).
+  try {
+    YAML::Node root = YAML::Load(j["config"].dump());
+    root["vehicle"] = YAML::Load(j["vehicle"].dump());
+    std::string err;
+    for (const auto& s : sets) {
+      if (!apply_override(root, s, origins, err)) errors.push_back(err);
+    }
+    const YAML::Node vehicle = root["vehicle"];
+    root.remove("vehicle");
+    read_params(root, origins, out, errors);
+    read_params(vehicle, origins, out.vehicle, errors, "vehicle.");
+  } catch (const YAML::Exception& e) {
+    errors.push_back(origin + ": " + e.msg);
+  }
+  check_sim_config(out, origins, errors);
+  check_vehicle(out.vehicle, origins, errors);
+  return errors.empty();
+}
+
 bool load_sim_config(const std::string& config_dir, const std::string& mission, const std::string& config_file,
                      const std::vector<std::string>& sets, SimConfig& out, std::vector<std::string>& errors) {
   const auto& missions = known_missions();
@@ -40,10 +95,8 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
     }
   }
   read_params(root, origins, out, errors);
+  check_sim_config(out, origins, errors);
 
-  if (out.plant.step_s != 1e-3) {
-    errors.push_back(origins.where("plant.step_s") + ": key 'plant.step_s': must be 0.001 (the plant task runs on the 1 kHz base tick)");
-  }
   const std::string vehicle_path = config_dir + "/vehicles/" + out.vehicle_file + ".yaml";
   YAML::Node vroot;
   if (!load_yaml_file(vehicle_path, vroot, err)) {
@@ -57,13 +110,7 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
   // Prefix the override origins so messages show the key as typed.
   for (auto& [key, origin] : vorigins.overrides) origin.replace(0, 6, "--set vehicle.");
   read_params(vroot, vorigins, out.vehicle, errors);
-  if (out.vehicle.f_max_N <= out.vehicle.f_min_N) {
-    errors.push_back(vehicle_path + ": key 'f_max_N': must be greater than f_min_N");
-  }
-  if (4.0 * out.vehicle.f_max_N <= out.vehicle.total_mass_kg() * 9.81) {
-    errors.push_back(vehicle_path + ": key 'f_max_N': four rotors cannot lift the vehicle's " +
-                     std::to_string(out.vehicle.total_mass_kg()) + " kg");
-  }
+  check_vehicle(out.vehicle, vorigins, errors);
   return errors.empty();
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/msg/vehicle.hpp"
 #include "pipelines/control/position_controller.hpp"
 #include "pipelines/control/rate_controller.hpp"
@@ -46,6 +48,12 @@ struct SimConfig {
 
 // The missions `swiftlet sim` knows.
 const std::vector<std::string>& known_missions();
+
+// The resolved configuration as JSON (exact doubles), and back: recordings carry it on "/config"
+// so a replay runs with exactly the parameters of the recorded flight.
+nlohmann::json sim_config_to_json(const SimConfig& cfg);
+bool sim_config_from_json(const nlohmann::json& j, const std::string& origin, const std::vector<std::string>& sets,
+                          SimConfig& out, std::vector<std::string>& errors);
 
 // Loads the configuration; on failure returns false with one message per problem.
 bool load_sim_config(const std::string& config_dir, const std::string& mission, const std::string& config_file,

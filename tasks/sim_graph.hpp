@@ -1,12 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// The flight graph for `swiftlet sim`: which tasks exist and how channels connect them. All
-// memory (channels, pipelines, plant) is allocated here, once, before the runtime starts; tasks
-// hold references. describe() prints the wiring (README, log header).
+// `swiftlet sim`: the flight graph bound to the simulated world — the Simbody plant task behind
+// the sim drivers, the scorer observing truth and the mission, and optionally the recorder.
 //
-//   plant ─imu,pose→ [sim drivers] → sensor_io ─imu→ ekf ─estimate→ controller ─rate cmd→ rate_loop
-//     ↑                                        └─imu→ rate_loop ←─estimate─┘        ↑      │
-//     └────────────────────── motors (MotorSink) ←──────────────────────────────────┴──────┘
-//   ekf ─estimate→ mission ─reference→ controller;  plant ─truth→ scorer ←reference,status─ mission
+//   plant ─imu,pose→ [sim drivers] → FlightGraph → [MotorSink] → plant
+//   plant ─truth→ scorer ←reference,status─ mission
 #pragma once
 #include <atomic>
 #include <memory>
@@ -14,30 +11,28 @@
 #include <vector>
 
 #include "core/channel.hpp"
-#include "core/histogram.hpp"
+#include "core/recorder.hpp"
 #include "core/runtime.hpp"
 #include "sim/sim_drivers.hpp"
 #include "sim/sim_vehicle_task.hpp"
-#include "tasks/controller_task.hpp"
-#include "tasks/ekf_task.hpp"
+#include "tasks/flight_graph.hpp"
 #include "tasks/hover_scorer_task.hpp"
-#include "tasks/mission_task.hpp"
-#include "tasks/rate_loop_task.hpp"
-#include "tasks/sensor_io_task.hpp"
+#include "tasks/recorder_task.hpp"
 #include "tasks/sim_config.hpp"
 
 namespace swiftlet::tasks {
 
 class SimGraph {
  public:
-  SimGraph(const SimConfig& cfg, uint64_t seed);
+  // `recorder` may be nullptr (no recording); it must be open and outlive the graph.
+  SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder);
   ~SimGraph();
   void add_to(RuntimeBase& runtime);
   std::vector<const ChannelBase*> channels() const;
   std::string describe() const;
 
   std::atomic<bool> stop{false};
-  Histogram imu_to_motor_ns;
+  const FlightGraph& flight() const { return *flight_; }
   const HoverScore& score() const { return scorer_->score(); }
   const sim::PlantState& plant_state() const { return plant_->state(); }
 
@@ -52,23 +47,16 @@ class SimGraph {
 
   SimConfig cfg_;
   std::vector<std::unique_ptr<ChannelBase>> channels_;
-  // Pipelines and sim models (owned; tasks hold references).
-  control::RateController rate_controller_;
-  estimation::Ekf ekf_;
   std::unique_ptr<sim::QuadrotorPlant> plant_;
   std::unique_ptr<sim::ImuModel> imu_model_;
   std::unique_ptr<sim::PoseSensor> pose_sensor_;
   std::unique_ptr<sim::SimImuSource> imu_source_;
   std::unique_ptr<sim::SimPoseSource> pose_source_;
   std::unique_ptr<sim::SimMotorSink> motor_sink_;
-  // Tasks, in the order they are added (priority decides execution order).
   std::unique_ptr<sim::SimVehicleTask> plant_task_;
-  std::unique_ptr<SensorIoTask> sensor_io_;
-  std::unique_ptr<RateLoopTask> rate_loop_;
-  std::unique_ptr<EkfTask> ekf_task_;
-  std::unique_ptr<ControllerTask> controller_;
-  std::unique_ptr<MissionTask> mission_;
+  std::unique_ptr<FlightGraph> flight_;
   std::unique_ptr<HoverScorerTask> scorer_;
+  std::unique_ptr<RecorderTask> recorder_task_;
 };
 
 }  // namespace swiftlet::tasks

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/summary.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <variant>
 
@@ -11,6 +12,28 @@ nlohmann::ordered_json histogram_us(const Histogram& h) {
           {"p50", ns_to_us(h.quantile(0.5))},
           {"p99", ns_to_us(h.quantile(0.99))},
           {"max", ns_to_us(h.max())}};
+}
+
+nlohmann::ordered_json histogram_buckets_us(const Histogram& h) {
+  nlohmann::ordered_json upper = nlohmann::ordered_json::array(), count = nlohmann::ordered_json::array();
+  for (int b = 0; b < Histogram::kBuckets; ++b) {
+    if (h.bucket_count(b) == 0) continue;
+    upper.push_back(ns_to_us(std::min(Histogram::bucket_upper(b), h.max())));
+    count.push_back(h.bucket_count(b));
+  }
+  return {{"upper_us", upper}, {"count", count}, {"p50", ns_to_us(h.quantile(0.5))}, {"p99", ns_to_us(h.quantile(0.99))},
+          {"max", ns_to_us(h.max())}};
+}
+
+nlohmann::ordered_json make_histograms(const RuntimeBase& runtime, const std::map<std::string, const Histogram*>& latencies) {
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
+  for (const auto& e : runtime.entries()) {
+    tasks[e.task->spec().name] = {{"exec_us", histogram_buckets_us(e.stats.exec_ns)},
+                                  {"lateness_us", histogram_buckets_us(e.stats.lateness_ns)}};
+  }
+  nlohmann::ordered_json lat = nlohmann::ordered_json::object();
+  for (const auto& [name, h] : latencies) lat[name] = histogram_buckets_us(*h);
+  return {{"tasks", tasks}, {"latency_us", lat}};
 }
 
 nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered_json& metrics, const RuntimeBase& runtime,

@@ -27,6 +27,10 @@ struct RunInfo {
 };
 
 nlohmann::ordered_json histogram_us(const Histogram& h);
+// Non-empty buckets as {"upper_us": [...], "count": [...], "p50", "p99", "max"} for plots.
+nlohmann::ordered_json histogram_buckets_us(const Histogram& h);
+// histograms.json: every task's exec/lateness histogram and every latency histogram.
+nlohmann::ordered_json make_histograms(const RuntimeBase& runtime, const std::map<std::string, const Histogram*>& latencies);
 nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered_json& metrics, const RuntimeBase& runtime,
                             const std::map<std::string, const Histogram*>& latencies,
                             const std::vector<const ChannelBase*>& channels);

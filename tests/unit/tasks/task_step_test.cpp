@@ -53,7 +53,8 @@ TEST(ControllerTask, StaysDisarmedUntilTheMissionArmsThenHovers) {
   Channel<msg::StateEstimate> est("est", 8);
   Channel<msg::ReferenceSegment> ref("ref", 8);
   Channel<msg::RateThrustCommand> out("out", 8);
-  ControllerTask task(control::PositionControllerParams{}, ControllerTask::Inputs{est, ref}, out);
+  Histogram latency;
+  ControllerTask task(control::PositionControllerParams{}, ControllerTask::Inputs{est, ref}, out, latency);
   msg::StateEstimate x;
   x.valid = true;
   x.p_WB = {1, 2, 3};
@@ -112,7 +113,8 @@ TEST(EkfTask, PublishesInvalidUntilThePoseArrivesThenTracksIt) {
   Channel<msg::ImuSample> imu("imu", 64);
   Channel<msg::PoseMeasurement> pose("pose", 8);
   Channel<msg::StateEstimate> out("out", 8);
-  EkfTask task(ekf, EkfTask::Inputs{imu, pose}, {&out});
+  Histogram latency;
+  EkfTask task(ekf, EkfTask::Inputs{imu, pose}, {&out}, latency);
   for (int i = 1; i <= 4; ++i) {
     msg::ImuSample s;
     s.header.stamp_ns = i * 1'000'000;

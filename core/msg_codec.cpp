@@ -1,0 +1,334 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "core/msg_codec.hpp"
+
+#include <array>
+
+namespace swiftlet::codec {
+
+using nlohmann::json;
+
+namespace {
+
+// ---- encoding --------------------------------------------------------------------------------
+json vec3(const Eigen::Vector3d& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
+json quat(const Eigen::Quaterniond& q) { return {{"w", q.w()}, {"x", q.x()}, {"y", q.y()}, {"z", q.z()}}; }
+json header(const msg::Header& h) {
+  return {{"stamp_ns", h.stamp_ns}, {"seq", h.seq}, {"trace_id", h.trace_id}, {"wall_ns", h.wall_ns}};
+}
+template <size_t N>
+json list(const std::array<double, N>& a) {
+  return json(std::vector<double>(a.begin(), a.end()));
+}
+
+// ---- decoding: each step names the field it failed on ----------------------------------------
+class Fields {
+ public:
+  Fields(const json& j, std::string& error, std::string prefix = "") : j_(j), error_(error), prefix_(std::move(prefix)) {
+    if (!j_.is_object()) fail("", "expected an object");
+  }
+  bool ok() const { return ok_; }
+
+  template <class T>
+  void num(const char* key, T& out) {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v->is_boolean()) return fail(key, "expected true/false");
+      out = v->get<bool>();
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!v->is_number()) return fail(key, "expected a number");
+      out = v->get<T>();
+    } else if constexpr (std::is_unsigned_v<T>) {
+      if (!v->is_number_unsigned()) return fail(key, "expected an unsigned integer");
+      out = v->get<T>();
+    } else {
+      if (!v->is_number_integer()) return fail(key, "expected an integer");
+      out = v->get<T>();
+    }
+  }
+  void vec3(const char* key, Eigen::Vector3d& out) {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    Fields f(*v, error_, prefix_ + key + ".");
+    f.num("x", out.x());
+    f.num("y", out.y());
+    f.num("z", out.z());
+    ok_ = ok_ && f.ok();
+  }
+  void quat(const char* key, Eigen::Quaterniond& out) {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    Fields f(*v, error_, prefix_ + key + ".");
+    f.num("w", out.w());
+    f.num("x", out.x());
+    f.num("y", out.y());
+    f.num("z", out.z());
+    ok_ = ok_ && f.ok();
+  }
+  template <size_t N>
+  void list(const char* key, std::array<double, N>& out) {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    if (!v->is_array() || v->size() != N) return fail(key, "expected a list of " + std::to_string(N) + " numbers");
+    for (size_t i = 0; i < N; ++i) {
+      if (!(*v)[i].is_number()) return fail(key, "expected numbers");
+      out[i] = (*v)[i].get<double>();
+    }
+  }
+  void header(msg::Header& h) {
+    const json* v = find("header");
+    if (v == nullptr) return;
+    Fields f(*v, error_, prefix_ + "header.");
+    f.num("stamp_ns", h.stamp_ns);
+    f.num("seq", h.seq);
+    f.num("trace_id", h.trace_id);
+    f.num("wall_ns", h.wall_ns);
+    ok_ = ok_ && f.ok();
+  }
+  const json* find(const char* key) {
+    if (!ok_) return nullptr;
+    const auto it = j_.find(key);
+    if (it == j_.end()) {
+      fail(key, "missing");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+ private:
+  void fail(const char* key, const std::string& what) {
+    if (ok_) error_ = "field '" + prefix_ + key + "': " + what;
+    ok_ = false;
+  }
+  const json& j_;
+  std::string& error_;
+  std::string prefix_;
+  bool ok_ = true;
+};
+
+// ---- JSON Schema fragments -------------------------------------------------------------------
+const char* kVec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+const char* kQuat =
+    R"({"type":"object","properties":{"w":{"type":"number"},"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+const char* kHeader =
+    R"({"type":"object","properties":{"stamp_ns":{"type":"integer"},"seq":{"type":"integer"},"trace_id":{"type":"integer"},"wall_ns":{"type":"integer"}}})";
+const char* kNumber = R"({"type":"number"})";
+const char* kInteger = R"({"type":"integer"})";
+const char* kBool = R"({"type":"boolean"})";
+const char* kList4 = R"({"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4})";
+
+std::string schema(const char* title, std::initializer_list<std::pair<const char*, const char*>> props) {
+  json p = json::object();
+  for (const auto& [name, fragment] : props) p[name] = json::parse(fragment);
+  return json{{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+              {"title", title},
+              {"type", "object"},
+              {"properties", p}}
+      .dump();
+}
+
+}  // namespace
+
+// ---- ImuSample -------------------------------------------------------------------------------
+const char* Codec<msg::ImuSample>::schema_name() { return "swiftlet.ImuSample"; }
+const std::string& Codec<msg::ImuSample>::json_schema() {
+  static const std::string s = schema("ImuSample", {{"header", kHeader}, {"f_B", kVec3}, {"omega_B", kVec3}});
+  return s;
+}
+json Codec<msg::ImuSample>::encode(const msg::ImuSample& m) {
+  return {{"header", header(m.header)}, {"f_B", vec3(m.f_B)}, {"omega_B", vec3(m.omega_B)}};
+}
+bool Codec<msg::ImuSample>::decode(const json& j, msg::ImuSample& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.vec3("f_B", m.f_B);
+  f.vec3("omega_B", m.omega_B);
+  return f.ok();
+}
+
+// ---- PoseMeasurement -------------------------------------------------------------------------
+const char* Codec<msg::PoseMeasurement>::schema_name() { return "swiftlet.PoseMeasurement"; }
+const std::string& Codec<msg::PoseMeasurement>::json_schema() {
+  static const std::string s = schema("PoseMeasurement", {{"header", kHeader}, {"p_WB", kVec3}, {"q_WB", kQuat},
+                                                          {"sigma_p_m", kNumber}, {"sigma_q_rad", kNumber},
+                                                          {"has_attitude", kBool}});
+  return s;
+}
+json Codec<msg::PoseMeasurement>::encode(const msg::PoseMeasurement& m) {
+  return {{"header", header(m.header)}, {"p_WB", vec3(m.p_WB)},          {"q_WB", quat(m.q_WB)},
+          {"sigma_p_m", m.sigma_p_m},   {"sigma_q_rad", m.sigma_q_rad}, {"has_attitude", m.has_attitude}};
+}
+bool Codec<msg::PoseMeasurement>::decode(const json& j, msg::PoseMeasurement& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.vec3("p_WB", m.p_WB);
+  f.quat("q_WB", m.q_WB);
+  f.num("sigma_p_m", m.sigma_p_m);
+  f.num("sigma_q_rad", m.sigma_q_rad);
+  f.num("has_attitude", m.has_attitude);
+  return f.ok();
+}
+
+// ---- StateEstimate ---------------------------------------------------------------------------
+const char* Codec<msg::StateEstimate>::schema_name() { return "swiftlet.StateEstimate"; }
+const std::string& Codec<msg::StateEstimate>::json_schema() {
+  static const std::string s =
+      schema("StateEstimate", {{"header", kHeader}, {"p_WB", kVec3}, {"v_WB", kVec3}, {"q_WB", kQuat},
+                               {"omega_B", kVec3}, {"b_a", kVec3}, {"b_g", kVec3}, {"sigma_p", kVec3}, {"valid", kBool}});
+  return s;
+}
+json Codec<msg::StateEstimate>::encode(const msg::StateEstimate& m) {
+  return {{"header", header(m.header)}, {"p_WB", vec3(m.p_WB)}, {"v_WB", vec3(m.v_WB)},
+          {"q_WB", quat(m.q_WB)},       {"omega_B", vec3(m.omega_B)}, {"b_a", vec3(m.b_a)},
+          {"b_g", vec3(m.b_g)},         {"sigma_p", vec3(m.sigma_p)}, {"valid", m.valid}};
+}
+bool Codec<msg::StateEstimate>::decode(const json& j, msg::StateEstimate& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.vec3("p_WB", m.p_WB);
+  f.vec3("v_WB", m.v_WB);
+  f.quat("q_WB", m.q_WB);
+  f.vec3("omega_B", m.omega_B);
+  f.vec3("b_a", m.b_a);
+  f.vec3("b_g", m.b_g);
+  f.vec3("sigma_p", m.sigma_p);
+  f.num("valid", m.valid);
+  return f.ok();
+}
+
+// ---- RateThrustCommand -----------------------------------------------------------------------
+const char* Codec<msg::RateThrustCommand>::schema_name() { return "swiftlet.RateThrustCommand"; }
+const std::string& Codec<msg::RateThrustCommand>::json_schema() {
+  static const std::string s = schema("RateThrustCommand", {{"header", kHeader}, {"c_mps2", kNumber},
+                                                            {"omega_B_des", kVec3}, {"omega_dot_B_des", kVec3},
+                                                            {"armed", kBool}});
+  return s;
+}
+json Codec<msg::RateThrustCommand>::encode(const msg::RateThrustCommand& m) {
+  return {{"header", header(m.header)},
+          {"c_mps2", m.c_mps2},
+          {"omega_B_des", vec3(m.omega_B_des)},
+          {"omega_dot_B_des", vec3(m.omega_dot_B_des)},
+          {"armed", m.armed}};
+}
+bool Codec<msg::RateThrustCommand>::decode(const json& j, msg::RateThrustCommand& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.num("c_mps2", m.c_mps2);
+  f.vec3("omega_B_des", m.omega_B_des);
+  f.vec3("omega_dot_B_des", m.omega_dot_B_des);
+  f.num("armed", m.armed);
+  return f.ok();
+}
+
+// ---- MotorCommand ----------------------------------------------------------------------------
+const char* Codec<msg::MotorCommand>::schema_name() { return "swiftlet.MotorCommand"; }
+const std::string& Codec<msg::MotorCommand>::json_schema() {
+  static const std::string s = schema("MotorCommand", {{"header", kHeader}, {"f_des_N", kList4}, {"armed", kBool}});
+  return s;
+}
+json Codec<msg::MotorCommand>::encode(const msg::MotorCommand& m) {
+  return {{"header", header(m.header)}, {"f_des_N", list(m.f_des_N)}, {"armed", m.armed}};
+}
+bool Codec<msg::MotorCommand>::decode(const json& j, msg::MotorCommand& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.list("f_des_N", m.f_des_N);
+  f.num("armed", m.armed);
+  return f.ok();
+}
+
+// ---- ArmCommand ------------------------------------------------------------------------------
+const char* Codec<msg::ArmCommand>::schema_name() { return "swiftlet.ArmCommand"; }
+const std::string& Codec<msg::ArmCommand>::json_schema() {
+  static const std::string s = schema("ArmCommand", {{"header", kHeader}, {"theta_rad", kList4}});
+  return s;
+}
+json Codec<msg::ArmCommand>::encode(const msg::ArmCommand& m) {
+  return {{"header", header(m.header)}, {"theta_rad", list(m.theta_rad)}};
+}
+bool Codec<msg::ArmCommand>::decode(const json& j, msg::ArmCommand& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.list("theta_rad", m.theta_rad);
+  return f.ok();
+}
+
+// ---- ReferenceSegment ------------------------------------------------------------------------
+const char* Codec<msg::ReferenceSegment>::schema_name() { return "swiftlet.ReferenceSegment"; }
+const std::string& Codec<msg::ReferenceSegment>::json_schema() {
+  static const std::string s = schema(
+      "ReferenceSegment",
+      {{"header", kHeader}, {"t0_ns", kInteger}, {"duration_s", kNumber},
+       {"coeffs", R"({"type":"object","description":"p(t) = sum_k c_k t^k per axis, k = 0..5","properties":{"x":{"type":"array","items":{"type":"number"}},"y":{"type":"array","items":{"type":"number"}},"z":{"type":"array","items":{"type":"number"}}}})"},
+       {"yaw0_rad", kNumber}, {"yaw1_rad", kNumber}, {"armed", kBool}});
+  return s;
+}
+json Codec<msg::ReferenceSegment>::encode(const msg::ReferenceSegment& m) {
+  json c = json::object();
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> row(6);
+    for (int k = 0; k < 6; ++k) row[static_cast<size_t>(k)] = m.coeffs(a, k);
+    c[axes[a]] = row;
+  }
+  return {{"header", header(m.header)}, {"t0_ns", m.t0_ns},       {"duration_s", m.duration_s}, {"coeffs", c},
+          {"yaw0_rad", m.yaw0_rad},     {"yaw1_rad", m.yaw1_rad}, {"armed", m.armed}};
+}
+bool Codec<msg::ReferenceSegment>::decode(const json& j, msg::ReferenceSegment& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.num("t0_ns", m.t0_ns);
+  f.num("duration_s", m.duration_s);
+  if (const json* c = f.find("coeffs")) {
+    const char* axes[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+      const auto it = c->is_object() ? c->find(axes[a]) : c->end();
+      if (it == c->end() || !it->is_array() || it->size() != 6) {
+        error = std::string("field 'coeffs.") + axes[a] + "': expected a list of 6 numbers";
+        return false;
+      }
+      for (size_t k = 0; k < 6; ++k) {
+        if (!(*it)[k].is_number()) {
+          error = std::string("field 'coeffs.") + axes[a] + "': expected numbers";
+          return false;
+        }
+        m.coeffs(a, static_cast<int>(k)) = (*it)[k].get<double>();
+      }
+    }
+  }
+  f.num("yaw0_rad", m.yaw0_rad);
+  f.num("yaw1_rad", m.yaw1_rad);
+  f.num("armed", m.armed);
+  return f.ok();
+}
+
+// ---- MissionStatus ---------------------------------------------------------------------------
+const char* Codec<msg::MissionStatus>::schema_name() { return "swiftlet.MissionStatus"; }
+const std::string& Codec<msg::MissionStatus>::json_schema() {
+  static const std::string s = schema(
+      "MissionStatus",
+      {{"header", kHeader}, {"mode", R"({"type":"string"})"}, {"mode_id", kInteger}, {"done", kBool}});
+  return s;
+}
+json Codec<msg::MissionStatus>::encode(const msg::MissionStatus& m) {
+  return {{"header", header(m.header)},
+          {"mode", msg::to_string(m.mode)},
+          {"mode_id", static_cast<int>(m.mode)},
+          {"done", m.done}};
+}
+bool Codec<msg::MissionStatus>::decode(const json& j, msg::MissionStatus& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  int mode = 0;
+  f.num("mode_id", mode);
+  f.num("done", m.done);
+  if (f.ok() && (mode < 0 || mode > static_cast<int>(msg::MissionMode::Failsafe))) {
+    error = "field 'mode_id': unknown mode " + std::to_string(mode);
+    return false;
+  }
+  m.mode = static_cast<msg::MissionMode>(mode);
+  return f.ok();
+}
+
+}  // namespace swiftlet::codec

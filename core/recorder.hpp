@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+// The recorder (DESIGN §4): producers push (log time, message) into a per-topic SPSC channel —
+// lock-free, never blocking, drops counted — and a low-priority task drains every topic, encodes
+// the messages as JSON (core/msg_codec) and writes them to an MCAP file. Real-time tasks never
+// wait on it; chunks are flushed on a timer so a killed process loses at most that much.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/channel.hpp"
+#include "core/mcap/mcap_writer.hpp"
+#include "core/msg_codec.hpp"
+
+namespace swiftlet {
+
+template <class T>
+struct Recorded {
+  int64_t log_time_ns = 0;
+  T msg;
+};
+
+class Recorder {
+ public:
+  class TopicBase {
+   public:
+    virtual ~TopicBase() = default;
+    virtual const ChannelBase& channel() const = 0;
+    // Pops everything queued, appending (log time, channel id, JSON) to `out`.
+    struct Pending {
+      int64_t log_time_ns;
+      uint16_t channel_id;
+      uint32_t sequence;
+      std::string data;
+    };
+    virtual void drain(std::vector<Pending>& out) = 0;
+  };
+
+  // The producer's handle: push() is the only call on the real-time path.
+  template <class T>
+  class Topic final : public TopicBase {
+   public:
+    Topic(const std::string& name, size_t capacity, uint16_t channel_id) : ch_(name, capacity), channel_id_(channel_id) {}
+    void push(int64_t log_time_ns, const T& m) { ch_.push(Recorded<T>{log_time_ns, m}); }
+    const ChannelBase& channel() const override { return ch_; }
+    void drain(std::vector<Pending>& out) override {
+      Recorded<T> r;
+      while (ch_.pop(r)) out.push_back({r.log_time_ns, channel_id_, sequence_++, codec::Codec<T>::encode(r.msg).dump()});
+    }
+
+   private:
+    Channel<Recorded<T>> ch_;
+    uint16_t channel_id_;
+    uint32_t sequence_ = 0;
+  };
+
+  // Start-up: false with a message if the file cannot be created.
+  bool open(const std::string& path, std::string& error);
+  bool is_open() const { return open_; }
+
+  // Wiring: one topic per recorded stream (e.g. "/imu"); `capacity` covers one drain period.
+  template <class T>
+  Topic<T>& add_topic(const std::string& topic, size_t capacity) {
+    const uint16_t schema = schema_for(codec::Codec<T>::schema_name(), codec::Codec<T>::json_schema());
+    const uint16_t channel = writer_.add_channel(schema, topic, "json");
+    auto t = std::make_unique<Topic<T>>("record:" + topic, capacity, channel);
+    Topic<T>& ref = *t;
+    topics_.push_back(std::move(t));
+    return ref;
+  }
+  // A one-off message written at once (e.g. the run's configuration on "/config").
+  void write_now(const std::string& topic, const std::string& schema_name, const std::string& schema_json,
+                 int64_t log_time_ns, const std::string& json);
+
+  // Non-real-time side: drain all topics into the file (messages ordered by log time).
+  void drain();
+  // Closes the open chunk so a crash after this point loses nothing before it.
+  void flush();
+  // Final drain, summary and footer; false with a message on I/O failure.
+  bool close(std::string& error);
+
+  std::vector<const ChannelBase*> channels() const;
+  uint64_t messages_written() const { return writer_.message_count(); }
+  uint64_t write_errors() const { return write_errors_; }
+
+ private:
+  uint16_t schema_for(const std::string& name, const std::string& json_schema);
+  mcap::Writer writer_;
+  bool open_ = false;
+  std::vector<std::unique_ptr<TopicBase>> topics_;
+  std::vector<std::pair<std::string, uint16_t>> schemas_;
+  std::vector<TopicBase::Pending> pending_;
+  uint64_t write_errors_ = 0;
+};
+
+}  // namespace swiftlet

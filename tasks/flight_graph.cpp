@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/flight_graph.hpp"
+
+#include <stdexcept>
+
+namespace swiftlet::tasks {
+
+FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
+  auto& imu_ekf = make<msg::ImuSample>("imu->ekf", 64);
+  auto& imu_rate = make<msg::ImuSample>("imu->rate_loop", 16);
+  auto& pose_ekf = make<msg::PoseMeasurement>("pose->ekf", 16);
+  auto& est_ctrl = make<msg::StateEstimate>("ekf->controller", 8);
+  auto& est_rate = make<msg::StateEstimate>("ekf->rate_loop", 8);
+  auto& est_mission = make<msg::StateEstimate>("ekf->mission", 8);
+  auto& cmd_rate = make<msg::RateThrustCommand>("controller->rate_loop", 8);
+  auto& ref_ctrl = make<msg::ReferenceSegment>("mission->controller", 8);
+
+  if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
+    throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
+  }
+  ekf_.init(cfg.ekf);
+
+  sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, SensorIoTask::Outputs{{&imu_ekf, &imu_rate}, {&pose_ekf}});
+  rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate},
+                                              b.motors, imu_to_motor_ns);
+  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf},
+                                        std::vector<Channel<msg::StateEstimate>*>{&est_ctrl, &est_rate, &est_mission},
+                                        imu_to_estimate_ns);
+  controller_ = std::make_unique<ControllerTask>(cfg.position_controller, ControllerTask::Inputs{est_ctrl, ref_ctrl},
+                                                 cmd_rate, imu_to_command_ns);
+  MissionTask::Outputs mission_out{{&ref_ctrl}, {}};
+  if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
+  if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
+  mission_ = std::make_unique<MissionTask>(cfg.hover, est_mission, mission_out);
+
+  if (recorder != nullptr) {
+    // Capacities cover a 20 ms recorder period at the producers' rates with margin.
+    sensor_io_->record_to(&recorder->add_topic<msg::ImuSample>("/imu", 256),
+                          &recorder->add_topic<msg::PoseMeasurement>("/pose", 32));
+    ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
+    controller_->record_to(&recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32));
+    rate_loop_->record_to(&recorder->add_topic<msg::MotorCommand>("/motor_command", 256));
+    mission_->record_to(&recorder->add_topic<msg::ReferenceSegment>("/reference", 16),
+                        &recorder->add_topic<msg::MissionStatus>("/mission_status", 16));
+  }
+}
+
+FlightGraph::~FlightGraph() = default;
+
+void FlightGraph::add_to(RuntimeBase& runtime) {
+  runtime.add(*sensor_io_);
+  runtime.add(*rate_loop_);
+  runtime.add(*ekf_task_);
+  runtime.add(*controller_);
+  runtime.add(*mission_);
+}
+
+std::vector<const ChannelBase*> FlightGraph::channels() const {
+  std::vector<const ChannelBase*> out;
+  for (const auto& c : channels_) out.push_back(c.get());
+  return out;
+}
+
+}  // namespace swiftlet::tasks

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+// The flight graph proper — what flies the vehicle, the same in simulation, replay and onboard:
+//
+//   ImuSource, PoseSource → sensor_io ─imu→ ekf ─estimate→ controller ─rate/thrust→ rate_loop → MotorSink
+//                                     └─imu────────────────────────────────────────→ rate_loop
+//                                              ekf ─estimate→ mission ─reference→ controller
+//
+// All channels and pipelines are allocated here, once; tasks hold references. The world around it
+// (plant + scorer in sim, the log in replay, drivers onboard) binds the driver interfaces and may
+// observe the mission's references and modes through extra channels.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/channel.hpp"
+#include "core/histogram.hpp"
+#include "core/recorder.hpp"
+#include "core/runtime.hpp"
+#include "drivers/interfaces.hpp"
+#include "tasks/controller_task.hpp"
+#include "tasks/ekf_task.hpp"
+#include "tasks/mission_task.hpp"
+#include "tasks/rate_loop_task.hpp"
+#include "tasks/sensor_io_task.hpp"
+#include "tasks/sim_config.hpp"
+
+namespace swiftlet::tasks {
+
+class FlightGraph {
+ public:
+  struct Bindings {
+    drivers::ImuSource& imu;
+    drivers::PoseSource& pose;
+    drivers::MotorSink& motors;
+    // Optional observers of the mission (e.g. the sim's scorer); nullptr = none.
+    Channel<msg::ReferenceSegment>* reference_observer = nullptr;
+    Channel<msg::MissionStatus>* status_observer = nullptr;
+  };
+  // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
+  FlightGraph(const SimConfig& cfg, Bindings bindings, Recorder* recorder);
+  ~FlightGraph();
+
+  void add_to(RuntimeBase& runtime);
+  std::vector<const ChannelBase*> channels() const;
+
+  Histogram imu_to_motor_ns;       // IMU sample entering sensor_io → motor command written
+  Histogram imu_to_estimate_ns;    // … → estimate published by the EKF
+  Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
+
+ private:
+  template <class T>
+  Channel<T>& make(const char* name, size_t capacity) {
+    auto ch = std::make_unique<Channel<T>>(name, capacity);
+    Channel<T>& ref = *ch;
+    channels_.push_back(std::move(ch));
+    return ref;
+  }
+
+  std::vector<std::unique_ptr<ChannelBase>> channels_;
+  control::RateController rate_controller_;
+  estimation::Ekf ekf_;
+  std::unique_ptr<SensorIoTask> sensor_io_;
+  std::unique_ptr<RateLoopTask> rate_loop_;
+  std::unique_ptr<EkfTask> ekf_task_;
+  std::unique_ptr<ControllerTask> controller_;
+  std::unique_ptr<MissionTask> mission_;
+};
+
+}  // namespace swiftlet::tasks

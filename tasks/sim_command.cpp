@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: Apache-2.0
+// `swiftlet sim MISSION`: load and validate the configuration, wire the sim graph, run it in the
+// lockstep or real-time runtime, write summary.json (+ histograms.json, params.txt, log.mcap).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "core/clock.hpp"
+#include "core/param_loader.hpp"
+#include "core/recorder.hpp"
+#include "core/runtime.hpp"
+#include "tasks/commands.hpp"
+#include "tasks/sim_config.hpp"
+#include "tasks/sim_graph.hpp"
+#include "tasks/summary.hpp"
+
+namespace swiftlet::tasks {
+
+namespace {
+
+nlohmann::ordered_json hover_metrics(const HoverScore& s) {
+  return {{"pos_err_rms_m", s.pos_err_rms()},
+          {"pos_err_max_m", s.max_err},
+          {"hover_samples", s.hover_samples},
+          {"landed", s.landed},
+          {"crashed", s.crashed}};
+}
+
+}  // namespace
+
+int run_sim(const SimArgs& args) {
+  if (args.trace) {
+    return bad_input("--trace is not available in this build yet");
+  }
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  if (!load_sim_config(config_dir(), args.mission, args.config_file, args.sets, cfg, errors)) {
+    for (const auto& e : errors) std::cerr << "swiftlet: error: " << e << "\n";
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec) return bad_input("--out " + args.out_dir + ": cannot create directory (" + ec.message() + ")");
+  {
+    std::ofstream params(args.out_dir + "/params.txt");
+    for (const auto& line : print_params(cfg)) params << line << "\n";
+    for (const auto& line : print_params(cfg.vehicle)) params << "vehicle." << line << "\n";
+  }
+
+  std::unique_ptr<Recorder> recorder;
+  if (args.record) {
+    recorder = std::make_unique<Recorder>();
+    std::string err;
+    if (!recorder->open(args.out_dir + "/log.mcap", err)) return bad_input(err);
+    // First message: the resolved configuration, so `swiftlet replay` needs nothing but the log.
+    nlohmann::json config = sim_config_to_json(cfg);
+    config["seed"] = args.seed;
+    recorder->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
+  }
+
+  SimGraph graph(cfg, args.seed, recorder.get());
+  spdlog::info("sim {} seed {} vehicle {} ({} runtime{})", cfg.mission, args.seed, cfg.vehicle.name,
+               args.realtime ? "real-time" : "lockstep", args.record ? ", recording" : "");
+  spdlog::debug("{}", graph.describe());
+
+  RunInfo info;
+  info.mission = cfg.mission;
+  info.seed = args.seed;
+  const int64_t limit_ns = s_to_ns(cfg.duration_s);
+  const int64_t wall0 = monotonic_now_ns();
+  std::unique_ptr<RuntimeBase> runtime;
+  MonotonicClock rt_clock;
+  VirtualClock ls_clock;
+  if (args.realtime) {
+    auto rt = std::make_unique<RealtimeRuntime>(rt_clock, kNsPerMs);
+    graph.add_to(*rt);
+    rt->run_for(limit_ns + kNsPerS, graph.stop);
+    info.sim_time_s = ns_to_s(rt_clock.now_ns());
+    info.runtime = "realtime";
+    info.realtime_scheduling = rt->realtime_scheduling();
+    runtime = std::move(rt);
+  } else {
+    auto ls = std::make_unique<LockstepRuntime>(ls_clock, kNsPerMs);
+    graph.add_to(*ls);
+    info.sim_time_s = ns_to_s(ls->run_until(limit_ns + kNsPerS, graph.stop));
+    info.runtime = "lockstep";
+    runtime = std::move(ls);
+  }
+  info.wall_time_s = ns_to_s(monotonic_now_ns() - wall0);
+  const HoverScore& score = graph.score();
+  info.success = score.landed && !score.crashed;
+  info.failure_reason = info.success ? "" : (score.failure_reason.empty() ? "mission did not finish" : score.failure_reason);
+
+  std::vector<const ChannelBase*> channels = graph.channels();
+  if (recorder) {
+    std::string err;
+    if (!recorder->close(err)) spdlog::error("recording incomplete: {}", err);
+    for (const auto* c : recorder->channels()) channels.push_back(c);
+  }
+  const FlightGraph& flight = graph.flight();
+  const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
+                                                          {"imu_to_estimate", &flight.imu_to_estimate_ns},
+                                                          {"imu_to_command", &flight.imu_to_command_ns}};
+  const auto summary = make_summary(info, hover_metrics(score), *runtime, latencies, channels);
+  const std::string path = args.out_dir + "/summary.json";
+  if (!write_json(path, summary) || !write_json(args.out_dir + "/histograms.json", make_histograms(*runtime, latencies))) {
+    return bad_input(path + ": cannot write");
+  }
+  spdlog::info("{}: {} (pos_err_rms {:.4f} m, max {:.4f} m), sim {:.1f} s in {:.2f} s wall → {}", cfg.mission,
+               info.success ? "success" : "FAILED: " + info.failure_reason, score.pos_err_rms(), score.max_err,
+               info.sim_time_s, info.wall_time_s, path);
+  return info.success ? kExitOk : kExitMissionFailed;
+}
+
+}  // namespace swiftlet::tasks

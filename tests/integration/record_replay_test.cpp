@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: Apache-2.0
+// Recording, replay and report through the real binary: a recorded hover replays to identical
+// outputs, corrupt and truncated logs are rejected with the byte offset (exit 2), a process
+// killed mid-flight leaves a log readable up to its last complete chunk, and the report plots.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/mcap/mcap_reader.hpp"
+#include "run_swiftlet.hpp"
+
+namespace swiftlet::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kShortHover =
+    "sim hover --seed 4 --set hover.idle_s=0.3 --set hover.takeoff_height_m=0.6 --set hover.takeoff_time_s=1.0 "
+    "--set hover.hover_time_s=0.5 --set hover.land_time_s=0.8 ";
+
+std::map<std::string, size_t> topic_counts(const mcap::LogContents& log) {
+  std::map<uint16_t, std::string> names;
+  for (const auto& c : log.channels) names[c.id] = c.topic;
+  std::map<std::string, size_t> n;
+  for (const auto& m : log.messages) ++n[names[m.channel_id]];
+  return n;
+}
+
+TEST(RecordReplay, RecordedHoverReplaysToIdenticalOutputs) {
+  const auto dir = fresh_dir("rec");
+  const RunResult sim = run_swiftlet(kShortHover + "--record --out " + dir.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  mcap::LogContents log;
+  mcap::ReadError err;
+  ASSERT_TRUE(mcap::read_log((dir / "log.mcap").string(), log, err)) << err.offset << ": " << err.what;
+  const auto counts = topic_counts(log);
+  const auto summary = read_json(dir / "summary.json");
+  // Every sensor and pipeline channel is there, at its rate, and nothing was dropped.
+  for (const char* topic : {"/config", "/imu", "/pose", "/estimate", "/rate_command", "/motor_command", "/reference",
+                            "/mission_status", "/truth"}) {
+    EXPECT_GT(counts.count(topic) ? counts.at(topic) : 0u, 0u) << topic;
+  }
+  EXPECT_EQ(counts.at("/imu"), summary["channels"]["imu->ekf"]["pushed"].get<size_t>());
+  EXPECT_EQ(counts.at("/motor_command"), summary["tasks"]["rate_loop"]["runs"].get<size_t>());
+  for (const auto& [name, ch] : summary["channels"].items()) EXPECT_EQ(ch["dropped"].get<int>(), 0) << name;
+
+  const auto out = fresh_dir("replay");
+  const RunResult replay = run_swiftlet("replay " + (dir / "log.mcap").string() + " --out " + out.string());
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  const auto diff = read_json(out / "replay_diff.json");
+  for (const auto& [topic, d] : diff.items()) {
+    EXPECT_TRUE(d["identical"].get<bool>()) << topic << ": " << d.dump();
+    EXPECT_GT(d["compared"].get<int>(), 0) << topic;
+  }
+  EXPECT_TRUE(read_json(out / "summary.json")["success"].get<bool>());
+}
+
+TEST(RecordReplay, ChangedParametersAreCaughtByTheDiff) {
+  // The replay must be able to fail: edit the recorded configuration and the outputs change.
+  const auto dir = fresh_dir("rec_edit");
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --out " + dir.string()).exit_code, 0);
+  const auto out = fresh_dir("replay_edit");
+  const RunResult r = run_swiftlet("replay " + (dir / "log.mcap").string() + " --out " + out.string() +
+                                   " --set position_controller.k_p=[7,7,9]");
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  const auto diff = read_json(out / "replay_diff.json");
+  EXPECT_FALSE(diff["/rate_command"]["identical"].get<bool>());
+  // Replay is open loop: the recorded sensors do not react to the new gains, so the EKF agrees.
+  EXPECT_TRUE(diff["/estimate"]["identical"].get<bool>());
+}
+
+TEST(RecordReplay, CorruptAndTruncatedLogsGiveTheByteOffset) {
+  const auto dir = fresh_dir("rec_bad");
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --out " + dir.string()).exit_code, 0);
+  const fs::path good = dir / "log.mcap";
+  const auto size = fs::file_size(good);
+  std::string bytes(size, '\0');
+  std::ifstream(good, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(size));
+
+  const fs::path truncated = dir / "truncated.mcap";
+  std::ofstream(truncated, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(size / 2));
+  RunResult r = run_swiftlet("replay " + truncated.string() + " --out " + (dir / "o1").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("byte "));
+  EXPECT_THAT(r.output, HasSubstr(truncated.string()));
+
+  std::string flipped = bytes;
+  flipped[size / 3] = static_cast<char>(flipped[size / 3] ^ 0x10);
+  const fs::path corrupt = dir / "corrupt.mcap";
+  std::ofstream(corrupt, std::ios::binary).write(flipped.data(), static_cast<std::streamsize>(size));
+  r = run_swiftlet("replay " + corrupt.string() + " --out " + (dir / "o2").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("byte "));
+
+  const fs::path garbage = dir / "garbage.mcap";
+  std::ofstream(garbage) << "this is not an mcap file";
+  r = run_swiftlet("replay " + garbage.string() + " --out " + (dir / "o3").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run_swiftlet("replay " + (dir / "missing.mcap").string() + " --out " + (dir / "o4").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(RecordReplay, KilledMidFlightLeavesAReadableLog) {
+  const auto dir = fresh_dir("rec_kill");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = dir.string();
+    // Wall-clock paced so that it is surely mid-flight when killed.
+    execl(SWIFTLET_BINARY, SWIFTLET_BINARY, "sim", "hover", "--realtime", "--record", "--out", out.c_str(),
+          "--log-level", "warn", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  mcap::ReadError stopped;
+  const mcap::LogContents log = mcap::read_log_streaming((dir / "log.mcap").string(), stopped);
+  const auto counts = topic_counts(log);
+  // Chunks are closed every 0.5 s of flight, so ≥ 1.5 s of the ~2.4 s flown are recoverable.
+  ASSERT_TRUE(counts.count("/imu")) << stopped.what;
+  EXPECT_GE(counts.at("/imu"), 1500u);
+  EXPECT_FALSE(log.complete);
+  EXPECT_FALSE(stopped.what.empty());  // it says where the file ends
+  mcap::LogContents strict;
+  mcap::ReadError err;
+  EXPECT_FALSE(mcap::read_log((dir / "log.mcap").string(), strict, err));
+}
+
+TEST(Report, PlotsARecordedRun) {
+  const auto dir = fresh_dir("report");
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --out " + dir.string()).exit_code, 0);
+  const RunResult r = run_swiftlet("report " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* png : {"position.png", "path.png", "errors.png", "task_exec.png", "latency.png", "modes.png"}) {
+    const fs::path p = dir / "report" / png;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 10'000u) << p;
+  }
+  EXPECT_EQ(run_swiftlet("report " + (dir / "nope").string()).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace swiftlet::testing
