@@ -71,26 +71,27 @@ const TaskStats* RuntimeBase::stats(const std::string& task_name) const {
 LockstepRuntime::LockstepRuntime(VirtualClock& clock, int64_t base_tick_ns)
     : RuntimeBase(base_tick_ns), clock_(clock), next_tick_ns_(clock.now_ns()) {}
 
-void LockstepRuntime::run_entry(Entry& e, int64_t t_ns) {
+// Execution time in lockstep is wall time around the step (a vDSO clock read, ~25 ns; the
+// trace's slices use the same stamps). Wall time includes preemption by other processes on a
+// shared machine, which is not the task's cost: a step over budget counts as an overrun only if
+// the whole tick also used more CPU time than that budget (thread CPU time is read once per tick
+// rather than per task: it is a system call costing ~1 µs here).
+int64_t LockstepRuntime::run_entry(Entry& e, int64_t t_ns) {
   Tick tick{t_ns, e.has_run ? t_ns - e.last_run_ns : 0, e.stats.runs};
-  // Lockstep measures the step's CPU time: on a shared machine, being preempted by another
-  // process is not the task's cost and must not count as an overrun. The trace wants wall time
-  // (one time base with the real-time runtime and across tasks), read outside the CPU-time
-  // window so the slice encloses it; untraced, the cost is one branch.
   trace::TaskTrace& tr = e.task->task_trace();
-  const bool traced = tr.active();
-  if (traced) tr.begin_slice(monotonic_now_ns());
-  const int64_t c0 = thread_cpu_now_ns();
+  const int64_t w0 = monotonic_now_ns();
+  if (tr.active()) tr.begin_slice(w0);
   e.task->step(tick);
-  const int64_t exec = thread_cpu_now_ns() - c0;
-  if (traced) tr.end_slice(monotonic_now_ns());
+  const int64_t w1 = monotonic_now_ns();
+  if (tr.active()) tr.end_slice(w1);
+  const int64_t exec = w1 - w0;
   e.stats.exec_ns.record(exec);
   e.stats.lateness_ns.record(0);
-  const int64_t budget = budget_of(e.task->spec());
-  if (budget > 0 && exec > budget) ++e.stats.overruns;
   ++e.stats.runs;
   e.last_run_ns = t_ns;
   e.has_run = true;
+  const int64_t budget = budget_of(e.task->spec());
+  return budget > 0 && exec > budget ? budget : 0;
 }
 
 int64_t LockstepRuntime::run_until(int64_t t_end_ns, const std::atomic<bool>& stop) {
@@ -98,22 +99,35 @@ int64_t LockstepRuntime::run_until(int64_t t_end_ns, const std::atomic<bool>& st
   int64_t last = next_tick_ns_ - base_tick_ns();
   // Bounded so that two on-data tasks feeding each other cannot spin forever within one tick.
   constexpr int kMaxOnDataRounds = 8;
+  std::vector<std::pair<Entry*, int64_t>> over;  // (task, budget) of steps over budget in wall time
+  over.reserve(entries.size() * (kMaxOnDataRounds + 1));
   while (next_tick_ns_ <= t_end_ns && !stop.load(std::memory_order_relaxed)) {
     const int64_t t = next_tick_ns_;
     clock_.set(t);
+    over.clear();
+    const int64_t cpu0 = thread_cpu_now_ns();
+    auto run = [&](Entry& e) {
+      if (const int64_t budget = run_entry(e, t)) over.emplace_back(&e, budget);
+    };
     for (Entry& e : entries) {
       const auto* p = std::get_if<Periodic>(&e.task->spec().trigger);
-      if (p != nullptr && t >= p->offset_ns && (t - p->offset_ns) % p->period_ns == 0) run_entry(e, t);
+      if (p != nullptr && t >= p->offset_ns && (t - p->offset_ns) % p->period_ns == 0) run(e);
     }
     for (int round = 0; round < kMaxOnDataRounds; ++round) {
       bool any = false;
       for (Entry& e : entries) {
         if (std::holds_alternative<OnData>(e.task->spec().trigger) && e.task->has_input()) {
-          run_entry(e, t);
+          run(e);
           any = true;
         }
       }
       if (!any) break;
+    }
+    if (!over.empty()) {
+      const int64_t tick_cpu = thread_cpu_now_ns() - cpu0;
+      for (auto& [e, budget] : over) {
+        if (tick_cpu > budget) ++e->stats.overruns;
+      }
     }
     last = t;
     next_tick_ns_ += base_tick_ns();

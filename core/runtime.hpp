@@ -51,7 +51,8 @@ class RuntimeBase {
 
 // Deterministic virtual-time runtime (simulation, replay, tests). At every base tick the due
 // periodic tasks run in priority order, then on-data tasks whose inputs hold data. Execution
-// time is the step's thread CPU time; lateness is zero by construction. Trace slices are wall
+// time is wall time around the step; overruns are confirmed against the tick's CPU time;
+// lateness is zero by construction. Trace slices are wall
 // time (read only when a tracer is attached) around the CPU-time measurement.
 class LockstepRuntime final : public RuntimeBase {
  public:
@@ -61,7 +62,8 @@ class LockstepRuntime final : public RuntimeBase {
   int64_t run_until(int64_t t_end_ns, const std::atomic<bool>& stop);
 
  private:
-  void run_entry(Entry& e, int64_t t_ns);
+  // Runs one step; returns its budget if the step took longer than that in wall time, else 0.
+  int64_t run_entry(Entry& e, int64_t t_ns);
   VirtualClock& clock_;
   int64_t next_tick_ns_ = 0;
 };

@@ -9,6 +9,7 @@ namespace swiftlet::tasks {
 void ControllerTask::step(const Tick& tick) {
   const bool fresh = in_.estimate.pop_latest(estimate_);
   in_.reference.pop_latest(reference_);
+  if (fresh) trace_stage(stage_controller_, estimate_.header.trace_id);
   msg::RateThrustCommand cmd;
   if (reference_.armed && estimate_.valid) {
     cmd = control::position_control(estimate_, msg::sample(reference_, tick.now_ns), params_);

@@ -34,6 +34,7 @@ class ControllerTask final : public Task {
   Inputs in_;
   Channel<msg::RateThrustCommand>& out_;
   Histogram& latency_;
+  const uint16_t stage_controller_ = trace_name("controller");
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
   uint64_t seq_ = 0;

@@ -15,6 +15,7 @@ void EkfTask::step(const Tick& tick) {
   }
   msg::PoseMeasurement z;
   while (in_.pose.pop(z)) ekf_.update_pose(z);
+  if (fresh) trace_stage(stage_ekf_, last_imu_.trace_id);
   msg::StateEstimate x = ekf_.estimate();
   x.header.stamp_ns = ekf_.initialized() ? x.header.stamp_ns : tick.now_ns;
   x.header.seq = seq_++;

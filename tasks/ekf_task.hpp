@@ -32,6 +32,7 @@ class EkfTask final : public Task {
   Inputs in_;
   std::vector<Channel<msg::StateEstimate>*> out_;
   Histogram& latency_;
+  const uint16_t stage_ekf_ = trace_name("ekf");
   uint64_t seq_ = 0;
   msg::Header last_imu_;
   Recorder::Topic<msg::StateEstimate>* rec_ = nullptr;

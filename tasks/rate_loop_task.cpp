@@ -11,7 +11,9 @@ RateLoopTask::RateLoopTask(control::RateController& controller, Inputs in, drive
 
 void RateLoopTask::step(const Tick& tick) {
   const bool fresh_imu = in_.imu.pop_latest(imu_);
-  in_.command.pop_latest(command_);
+  // The flow of a sample ends at the motor command that used the rate command it caused; the
+  // gyro read directly here is covered by the imu_to_motor histogram instead (one flow per id).
+  if (in_.command.pop_latest(command_)) trace_stage(stage_motor_, command_.header.trace_id);
   in_.estimate.pop_latest(estimate_);
   const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
   const double dt_s = tick.dt_ns > 0 ? static_cast<double>(tick.dt_ns) * 1e-9 : 1e-3;

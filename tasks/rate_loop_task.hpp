@@ -38,6 +38,7 @@ class RateLoopTask final : public Task {
   msg::RateThrustCommand command_;
   msg::StateEstimate estimate_;
   uint64_t seq_ = 0;
+  const uint16_t stage_motor_ = trace_name("motor_command");
   Recorder::Topic<msg::MotorCommand>* rec_ = nullptr;
 };
 

@@ -10,6 +10,7 @@ void SensorIoTask::step(const Tick& tick) {
   while (imu_.read(imu)) {
     imu.header.trace_id = next_trace_id_++;
     imu.header.wall_ns = monotonic_now_ns();
+    trace_stage(stage_imu_, imu.header.trace_id);
     for (auto* ch : out_.imu) ch->push(imu);
     if (rec_imu_ != nullptr) rec_imu_->push(tick.now_ns, imu);
   }
@@ -17,6 +18,7 @@ void SensorIoTask::step(const Tick& tick) {
   while (pose_.read(pose)) {
     pose.header.trace_id = next_trace_id_++;
     pose.header.wall_ns = monotonic_now_ns();
+    trace_stage(stage_pose_, pose.header.trace_id);
     for (auto* ch : out_.pose) ch->push(pose);
     if (rec_pose_ != nullptr) rec_pose_->push(tick.now_ns, pose);
   }

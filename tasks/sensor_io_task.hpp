@@ -33,6 +33,8 @@ class SensorIoTask final : public Task {
   drivers::PoseSource& pose_;
   Outputs out_;
   uint64_t next_trace_id_ = 1;
+  const uint16_t stage_imu_ = trace_name("imu_sample");
+  const uint16_t stage_pose_ = trace_name("pose_sample");
   Recorder::Topic<msg::ImuSample>* rec_imu_ = nullptr;
   Recorder::Topic<msg::PoseMeasurement>* rec_pose_ = nullptr;
 };

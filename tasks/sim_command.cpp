@@ -11,6 +11,9 @@
 #include "core/param_loader.hpp"
 #include "core/recorder.hpp"
 #include "core/runtime.hpp"
+#include "core/trace/chrome_trace_writer.hpp"
+#include "core/trace/trace_writer_task.hpp"
+#include "core/trace/tracer.hpp"
 #include "tasks/commands.hpp"
 #include "tasks/sim_config.hpp"
 #include "tasks/sim_graph.hpp"
@@ -31,9 +34,6 @@ nlohmann::ordered_json hover_metrics(const HoverScore& s) {
 }  // namespace
 
 int run_sim(const SimArgs& args) {
-  if (args.trace) {
-    return bad_input("--trace is not available in this build yet");
-  }
   SimConfig cfg;
   std::vector<std::string> errors;
   if (!load_sim_config(config_dir(), args.mission, args.config_file, args.sets, cfg, errors)) {
@@ -60,6 +60,23 @@ int run_sim(const SimArgs& args) {
     recorder->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
   }
 
+  // Declared before the runtime, so they outlive it.
+  std::unique_ptr<trace::Tracer> tracer;
+  std::unique_ptr<trace::ChromeTraceWriter> trace_writer;
+  std::unique_ptr<trace::TraceWriterTask> trace_task;
+  if (args.trace) {
+    tracer = std::make_unique<trace::Tracer>();
+    tracer->add_terminal_stage(trace::intern("motor_command"));
+    trace_writer = std::make_unique<trace::ChromeTraceWriter>(*tracer);
+    if (!trace_writer->open(args.out_dir + "/trace.json")) return bad_input(args.out_dir + "/trace.json: cannot write");
+    trace_task = std::make_unique<trace::TraceWriterTask>(*trace_writer);
+  }
+  const auto attach_tracer = [&](RuntimeBase& rt) {
+    if (!tracer) return;
+    rt.add(*trace_task);
+    rt.set_tracer(tracer.get());
+  };
+
   SimGraph graph(cfg, args.seed, recorder.get());
   spdlog::info("sim {} seed {} vehicle {} ({} runtime{})", cfg.mission, args.seed, cfg.vehicle.name,
                args.realtime ? "real-time" : "lockstep", args.record ? ", recording" : "");
@@ -76,6 +93,7 @@ int run_sim(const SimArgs& args) {
   if (args.realtime) {
     auto rt = std::make_unique<RealtimeRuntime>(rt_clock, kNsPerMs);
     graph.add_to(*rt);
+    attach_tracer(*rt);
     rt->run_for(limit_ns + kNsPerS, graph.stop);
     info.sim_time_s = ns_to_s(rt_clock.now_ns());
     info.runtime = "realtime";
@@ -84,6 +102,7 @@ int run_sim(const SimArgs& args) {
   } else {
     auto ls = std::make_unique<LockstepRuntime>(ls_clock, kNsPerMs);
     graph.add_to(*ls);
+    attach_tracer(*ls);
     info.sim_time_s = ns_to_s(ls->run_until(limit_ns + kNsPerS, graph.stop));
     info.runtime = "lockstep";
     runtime = std::move(ls);
@@ -99,11 +118,15 @@ int run_sim(const SimArgs& args) {
     if (!recorder->close(err)) spdlog::error("recording incomplete: {}", err);
     for (const auto* c : recorder->channels()) channels.push_back(c);
   }
+  if (trace_writer && !trace_writer->close()) spdlog::error("{}/trace.json: incomplete", args.out_dir);
   const FlightGraph& flight = graph.flight();
   const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
                                                           {"imu_to_estimate", &flight.imu_to_estimate_ns},
                                                           {"imu_to_command", &flight.imu_to_command_ns}};
-  const auto summary = make_summary(info, hover_metrics(score), *runtime, latencies, channels);
+  auto summary = make_summary(info, hover_metrics(score), *runtime, latencies, channels);
+  if (tracer) {
+    summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
+  }
   const std::string path = args.out_dir + "/summary.json";
   if (!write_json(path, summary) || !write_json(args.out_dir + "/histograms.json", make_histograms(*runtime, latencies))) {
     return bad_input(path + ": cannot write");

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libsimbody-dev zlib1g-dev
+  libsimbody-dev zlib1g-dev libnlopt-cxx-dev
   nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )

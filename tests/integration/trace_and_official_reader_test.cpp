@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+// What users open in their tools: the trace of a run is valid Chrome Trace Event JSON with one
+// complete event per task execution and flows from IMU samples to motor commands (ui.perfetto.dev),
+// and the official MCAP reader (@mcap/core, as Foxglove uses it) reads a recorded flight.
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/mcap/mcap_reader.hpp"
+#include "run_swiftlet.hpp"
+
+namespace swiftlet::testing {
+namespace {
+
+const std::string kShortHover =
+    "sim hover --seed 5 --set hover.idle_s=0.3 --set hover.takeoff_height_m=0.6 --set hover.takeoff_time_s=1.0 "
+    "--set hover.hover_time_s=0.5 --set hover.land_time_s=0.8 ";
+
+TEST(Trace, RunWritesPerfettoLoadableTraceAndLatencies) {
+  const auto dir = fresh_dir("trace");
+  const RunResult r = run_swiftlet(kShortHover + "--trace --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto trace = read_json(dir / "trace.json");
+  ASSERT_TRUE(trace.contains("traceEvents"));
+  std::map<std::string, int> phases;
+  std::map<int, std::string> thread_names;
+  std::map<std::string, int> slices_per_task;
+  for (const auto& e : trace["traceEvents"]) {
+    const std::string ph = e["ph"];
+    ++phases[ph];
+    if (ph == "M" && e["name"] == "thread_name") thread_names[e["tid"].get<int>()] = e["args"]["name"];
+    if (ph == "X") {
+      ++slices_per_task[e["name"].get<std::string>()];
+      EXPECT_GE(e["dur"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_GT(phases["X"], 100);
+  EXPECT_GT(phases["s"], 0);
+  EXPECT_GT(phases["f"], 0);  // some IMU samples' flows reach a motor command
+  std::set<std::string> names;
+  for (const auto& [tid, name] : thread_names) names.insert(name);
+  for (const char* task : {"plant", "sensor_io", "rate_loop", "ekf", "controller", "mission"}) {
+    EXPECT_TRUE(names.count(task)) << task;
+  }
+  const auto summary = read_json(dir / "summary.json");
+  // One complete event per execution of each task.
+  EXPECT_EQ(slices_per_task["rate_loop"], summary["tasks"]["rate_loop"]["runs"].get<int>());
+  EXPECT_EQ(summary["trace"]["dropped"].get<int>(), 0);
+  for (const char* pipeline : {"imu_to_motor", "imu_to_estimate", "imu_to_command"}) {
+    const auto& h = summary["latency_us"][pipeline];
+    EXPECT_GT(h["count"].get<int>(), 100) << pipeline;
+    EXPECT_LE(h["p50"].get<double>(), h["p99"].get<double>()) << pipeline;
+    EXPECT_LE(h["p99"].get<double>(), h["max"].get<double>()) << pipeline;
+  }
+}
+
+TEST(OfficialMcapReader, ReadsARecordedFlight) {
+  const auto dir = fresh_dir("official");
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --out " + dir.string()).exit_code, 0);
+  const std::string log = (dir / "log.mcap").string();
+  mcap::LogContents ours;
+  mcap::ReadError err;
+  ASSERT_TRUE(mcap::read_log(log, ours, err)) << err.what;
+  const std::string cmd = "node " + std::string(SWIFTLET_SOURCE_DIR) + "/tools/mcap-check/check.mjs " + log + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  ASSERT_EQ(status, 0) << out << "\n(missing @mcap/core? run make deps)";
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["messages"].get<size_t>(), ours.messages.size());
+  std::set<std::string> topics;
+  for (const auto& c : ours.channels) topics.insert(c.topic);
+  std::set<std::string> official(j["channels"].begin(), j["channels"].end());
+  EXPECT_EQ(official, topics);
+  EXPECT_TRUE(official.count("/imu"));
+}
+
+}  // namespace
+}  // namespace swiftlet::testing
