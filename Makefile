@@ -6,7 +6,7 @@ MISSION ?= hover
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test bench clean
+.PHONY: all deps configure build sim test bench campaign clean
 
 all: build
 
@@ -32,3 +32,10 @@ bench: build
 
 clean:
 	rm -rf build out
+
+# Monte-Carlo sweeps (not CI): 20 seeds at each gap inclination of issue 03's acceptance table.
+campaign: build
+	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-gap \
+	  --vary "gap.roll_deg=0,gap.pitch_deg=0" --vary "gap.roll_deg=20,gap.pitch_deg=0" \
+	  --vary "gap.roll_deg=45,gap.pitch_deg=0" --vary "gap.roll_deg=30,gap.pitch_deg=30" \
+	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m --min-success 0.95

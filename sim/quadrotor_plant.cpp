@@ -210,7 +210,9 @@ void QuadrotorPlant::Impl::build() {
 
     geo.p_rotor_A[i] = c_tip;
     // Tilt about the arm's (outward) x axis.
-    geo.axis_A[i] = Vec3(0, -std::sin(v.motor_tilt_rad), std::cos(v.motor_tilt_rad));
+    // Tilt sense follows the spin so the tilt adds to each rotor's own drag torque (A.4.1: more
+    // yaw authority) and cancels at equal thrusts.
+    geo.axis_A[i] = Vec3(0, -v.spin[static_cast<size_t>(i)] * std::sin(v.motor_tilt_rad), std::cos(v.motor_tilt_rad));
     geo.spin[i] = v.spin[i];
   }
   const double zg = -v.h_body_m / 2 - params.gear_length_m;

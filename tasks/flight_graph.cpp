@@ -31,7 +31,12 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   MissionTask::Outputs mission_out{{&ref_ctrl}, {}};
   if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
-  mission_ = std::make_unique<MissionTask>(cfg.hover, est_mission, mission_out);
+  if (cfg.mission == "gap") {
+    mission_logic_ = std::make_unique<mission::GapMission>(cfg.gap_mission, cfg.gap);
+  } else {
+    mission_logic_ = std::make_unique<mission::HoverMission>(cfg.hover);
+  }
+  mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out);
 
   if (recorder != nullptr) {
     // Capacities cover a 20 ms recorder period at the producers' rates with margin.

@@ -60,6 +60,7 @@ class FlightGraph {
   std::vector<std::unique_ptr<ChannelBase>> channels_;
   control::RateController rate_controller_;
   estimation::Ekf ekf_;
+  std::unique_ptr<mission::Mission> mission_logic_;
   std::unique_ptr<SensorIoTask> sensor_io_;
   std::unique_ptr<RateLoopTask> rate_loop_;
   std::unique_ptr<EkfTask> ekf_task_;

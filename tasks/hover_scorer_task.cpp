@@ -5,6 +5,19 @@
 
 namespace swiftlet::tasks {
 
+std::string HoverScorerTask::failure_reason() const {
+  if (success()) return "";
+  return score_.failure_reason.empty() ? "mission did not finish" : score_.failure_reason;
+}
+
+nlohmann::ordered_json HoverScorerTask::metrics() const {
+  return {{"pos_err_rms_m", score_.pos_err_rms()},
+          {"pos_err_max_m", score_.max_err},
+          {"hover_samples", score_.hover_samples},
+          {"landed", score_.landed},
+          {"crashed", score_.crashed}};
+}
+
 void HoverScorerTask::step(const Tick& tick) {
   in_.status.pop_latest(status_);
   // References and truth interleave in time; the reference in force is the newest one whose

@@ -12,6 +12,7 @@
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
+#include "tasks/scorer_task.hpp"
 #include "core/time.hpp"
 
 namespace swiftlet::tasks {
@@ -27,7 +28,7 @@ struct HoverScore {
   double pos_err_rms() const { return hover_samples ? std::sqrt(sum_sq_err / static_cast<double>(hover_samples)) : 0.0; }
 };
 
-class HoverScorerTask final : public Task {
+class HoverScorerTask final : public ScorerTask {
  public:
   struct Inputs {
     Channel<msg::StateEstimate>& truth;
@@ -39,6 +40,9 @@ class HoverScorerTask final : public Task {
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   const HoverScore& score() const { return score_; }
+  bool success() const override { return score_.landed && !score_.crashed; }
+  std::string failure_reason() const override;
+  nlohmann::ordered_json metrics() const override;
 
  private:
   TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};

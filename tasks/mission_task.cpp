@@ -7,7 +7,7 @@ namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
   estimate_in_.pop_latest(estimate_);
-  const mission::HoverMission::Output o = mission_.step(estimate_, tick.now_ns);
+  const mission::Mission::Output o = mission_.step(estimate_, tick.now_ns);
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
   ref.header.seq = seq_;

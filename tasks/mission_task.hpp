@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// mission, 50 Hz: the state machine of the configured mission (hover for now) on the newest
+// mission, 50 Hz: the state machine of the configured mission (mission::Mission) on the newest
 // estimate; publishes the reference segment to follow and the mode. Transitions are logged.
 #pragma once
 #include <vector>
@@ -11,7 +11,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
-#include "pipelines/mission/hover_mission.hpp"
+#include "pipelines/mission/mission.hpp"
 
 namespace swiftlet::tasks {
 
@@ -21,8 +21,8 @@ class MissionTask final : public Task {
     std::vector<Channel<msg::ReferenceSegment>*> reference;
     std::vector<Channel<msg::MissionStatus>*> status;
   };
-  MissionTask(const mission::HoverMissionParams& params, Channel<msg::StateEstimate>& estimate, Outputs out)
-      : mission_(params), estimate_in_(estimate), out_(std::move(out)) {}
+  MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out)
+      : mission_(mission), estimate_in_(estimate), out_(std::move(out)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::ReferenceSegment>* reference, Recorder::Topic<msg::MissionStatus>* status) {
@@ -32,7 +32,7 @@ class MissionTask final : public Task {
 
  private:
   TaskSpec spec_{"mission", Periodic{20 * kNsPerMs, 0}, 50, -1, 0};
-  mission::HoverMission mission_;
+  mission::Mission& mission_;
   Channel<msg::StateEstimate>& estimate_in_;
   Outputs out_;
   msg::StateEstimate estimate_;

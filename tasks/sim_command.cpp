@@ -21,18 +21,6 @@
 
 namespace swiftlet::tasks {
 
-namespace {
-
-nlohmann::ordered_json hover_metrics(const HoverScore& s) {
-  return {{"pos_err_rms_m", s.pos_err_rms()},
-          {"pos_err_max_m", s.max_err},
-          {"hover_samples", s.hover_samples},
-          {"landed", s.landed},
-          {"crashed", s.crashed}};
-}
-
-}  // namespace
-
 int run_sim(const SimArgs& args) {
   SimConfig cfg;
   std::vector<std::string> errors;
@@ -108,9 +96,10 @@ int run_sim(const SimArgs& args) {
     runtime = std::move(ls);
   }
   info.wall_time_s = ns_to_s(monotonic_now_ns() - wall0);
-  const HoverScore& score = graph.score();
-  info.success = score.landed && !score.crashed;
-  info.failure_reason = info.success ? "" : (score.failure_reason.empty() ? "mission did not finish" : score.failure_reason);
+  const ScorerTask& scorer = graph.scorer();
+  info.success = scorer.success();
+  info.failure_reason = scorer.failure_reason();
+  const nlohmann::ordered_json metrics = scorer.metrics();
 
   std::vector<const ChannelBase*> channels = graph.channels();
   if (recorder) {
@@ -123,7 +112,7 @@ int run_sim(const SimArgs& args) {
   const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
                                                           {"imu_to_estimate", &flight.imu_to_estimate_ns},
                                                           {"imu_to_command", &flight.imu_to_command_ns}};
-  auto summary = make_summary(info, hover_metrics(score), *runtime, latencies, channels);
+  auto summary = make_summary(info, metrics, *runtime, latencies, channels);
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
   }
@@ -131,9 +120,9 @@ int run_sim(const SimArgs& args) {
   if (!write_json(path, summary) || !write_json(args.out_dir + "/histograms.json", make_histograms(*runtime, latencies))) {
     return bad_input(path + ": cannot write");
   }
-  spdlog::info("{}: {} (pos_err_rms {:.4f} m, max {:.4f} m), sim {:.1f} s in {:.2f} s wall → {}", cfg.mission,
-               info.success ? "success" : "FAILED: " + info.failure_reason, score.pos_err_rms(), score.max_err,
-               info.sim_time_s, info.wall_time_s, path);
+  spdlog::info("{}: {} {}, sim {:.1f} s in {:.2f} s wall → {}", cfg.mission,
+               info.success ? "success" : "FAILED: " + info.failure_reason, metrics.dump(), info.sim_time_s,
+               info.wall_time_s, path);
   return info.success ? kExitOk : kExitMissionFailed;
 }
 

@@ -13,12 +13,23 @@
 #include "pipelines/control/position_controller.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "pipelines/estimation/ekf.hpp"
+#include "core/msg/gap_description.hpp"
+#include "pipelines/mission/gap_mission.hpp"
 #include "pipelines/mission/hover_mission.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
 
 namespace swiftlet::tasks {
+
+// Where the flight graph's knowledge of the world comes from (DESIGN §5 `perception.mode`).
+struct PerceptionParams {
+  enum class Mode { Oracle, Camera };
+  Mode mode = Mode::Oracle;  // oracle: VIO-like pose sensor, gap pose known
+  template <class V> void visit(V& v) {
+    v.choice("mode", mode, {{"oracle", Mode::Oracle}, {"camera", Mode::Camera}}, "oracle | camera");
+  }
+};
 
 struct SimConfig {
   std::string mission;          // from the command line
@@ -31,6 +42,9 @@ struct SimConfig {
   control::PositionControllerParams position_controller;
   control::RateControllerParams rate_controller;
   mission::HoverMissionParams hover;
+  mission::GapMissionParams gap_mission;
+  msg::GapDescription gap;
+  PerceptionParams perception;
   msg::VehicleDescription vehicle;  // from the vehicle file
 
   template <class V> void visit(V& v) {
@@ -43,6 +57,9 @@ struct SimConfig {
     v.section("position_controller", position_controller);
     v.section("rate_controller", rate_controller);
     v.section("hover", hover);
+    v.section("gap_mission", gap_mission);
+    v.section("gap", gap);
+    v.section("perception", perception);
   }
 };
 

@@ -29,8 +29,13 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
       *plant_, *imu_model_, *pose_sensor_, sim::SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth});
   flight_ = std::make_unique<FlightGraph>(
       cfg_, FlightGraph::Bindings{*imu_source_, *pose_source_, *motor_sink_, &ref_scorer, &status_scorer}, recorder);
-  scorer_ = std::make_unique<HoverScorerTask>(HoverScorerTask::Inputs{truth, ref_scorer, status_scorer},
-                                              s_to_ns(cfg_.duration_s), stop);
+  if (cfg_.mission == "gap") {
+    scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer}, cfg_.gap,
+                                              cfg_.vehicle, s_to_ns(cfg_.duration_s), stop);
+  } else {
+    scorer_ = std::make_unique<HoverScorerTask>(HoverScorerTask::Inputs{truth, ref_scorer, status_scorer},
+                                                s_to_ns(cfg_.duration_s), stop);
+  }
   if (recorder != nullptr) {
     plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/truth", 256));
     recorder_task_ = std::make_unique<RecorderTask>(*recorder);

@@ -16,6 +16,7 @@
 #include "sim/sim_drivers.hpp"
 #include "sim/sim_vehicle_task.hpp"
 #include "tasks/flight_graph.hpp"
+#include "tasks/gap_scorer_task.hpp"
 #include "tasks/hover_scorer_task.hpp"
 #include "tasks/recorder_task.hpp"
 #include "tasks/sim_config.hpp"
@@ -33,7 +34,7 @@ class SimGraph {
 
   std::atomic<bool> stop{false};
   const FlightGraph& flight() const { return *flight_; }
-  const HoverScore& score() const { return scorer_->score(); }
+  const ScorerTask& scorer() const { return *scorer_; }
   const sim::PlantState& plant_state() const { return plant_->state(); }
 
  private:
@@ -55,7 +56,7 @@ class SimGraph {
   std::unique_ptr<sim::SimMotorSink> motor_sink_;
   std::unique_ptr<sim::SimVehicleTask> plant_task_;
   std::unique_ptr<FlightGraph> flight_;
-  std::unique_ptr<HoverScorerTask> scorer_;
+  std::unique_ptr<ScorerTask> scorer_;
   std::unique_ptr<RecorderTask> recorder_task_;
 };
 

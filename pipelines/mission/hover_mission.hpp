@@ -11,6 +11,7 @@
 #include "core/msg/mission_status.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
+#include "pipelines/mission/mission.hpp"
 
 namespace swiftlet::mission {
 
@@ -42,17 +43,10 @@ struct HoverMissionParams {
   }
 };
 
-class HoverMission {
+class HoverMission final : public Mission {
  public:
-  struct Output {
-    msg::ReferenceSegment reference;
-    msg::MissionMode mode = msg::MissionMode::Idle;
-    bool mode_changed = false;
-    bool done = false;
-  };
-
   explicit HoverMission(const HoverMissionParams& params) : params_(params) {}
-  Output step(const msg::StateEstimate& x, int64_t t_ns);
+  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
   msg::MissionMode mode() const { return mode_; }
   const Eigen::Vector3d& hover_point_W() const { return hover_point_W_; }
 

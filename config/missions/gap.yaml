@@ -1,0 +1,40 @@
+# `swiftlet sim gap`: take off, plan the traverse of an inclined 80 × 28 cm gap (A.2.1–A.2.2,
+# v0,max = 3 m/s, d_min = 0.25 m) and the approach to it (A.2.3–A.2.5), fly it with replanning,
+# pass the gap ballistically and recover to hover (A.2.6). Perception: oracle (gap pose known,
+# state from the EKF fusing IMU and the 30 Hz VIO-like pose). Vary the gap with
+# --set gap.roll_deg=R --set gap.pitch_deg=P.
+vehicle_file: gap_830g
+duration_s: 30.0
+perception:
+  mode: oracle
+gap:
+  center_W: [3.5, 0.0, 2.0]
+  roll_deg: 30.0
+  pitch_deg: 0.0
+  width_m: 0.80
+  height_m: 0.28
+gap_mission:
+  hover_W: [0.0, 0.0, 1.8]
+  takeoff_time_s: 3.0
+  settle_s: 1.5
+  transfer_time_s: 2.5
+  start_settle_s: 1.0
+  recover_time_s: 1.5
+  final_hover_s: 2.0
+  traverse:
+    v0_max_mps: 3.0
+    d_min_m: 0.25
+position_controller:
+  k_p: [10.0, 10.0, 12.0]
+  k_v: [5.0, 5.0, 6.0]
+  k_tilt: 12.0
+  max_rate_radps: 10.0
+  max_tilt_rad: 1.2
+imu:
+  sigma_acc_noise: 0.02
+  sigma_gyro_noise: 0.002
+pose_sensor:
+  rate_hz: 30.0
+  latency_s: 0.020
+  sigma_p_m: 0.005
+  sigma_q_rad: 0.005

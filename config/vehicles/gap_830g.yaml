@@ -1,0 +1,34 @@
+# Gap-traversal quadrotor of Appendix A (A.4.1): 830 g, 55 × 12 cm (largest length between
+# propeller tips × height), RCTimer MT2830 motors, forward 180° fisheye camera. Rigid X frame:
+# the arm model of E.12 with the arms fixed at π/4. 55 cm is the diagonal tip-to-tip span,
+# 2·(√2·(l + b·sin π/4) + r_rot); along body y the vehicle is 44 cm wide, so it passes the 80 cm
+# side of the gap with 18 cm to spare each side, and its 12 cm height the 28 cm side with 8 cm.
+# The thesis tilts the motors 15° for three times the yaw authority; the allocation does not
+# model tilt yet, so this vehicle flies untilted (motor_tilt_rad must be 0 — see sim_config).
+name: gap_830g
+m_body_kg: 0.550          # frame centre, battery, Odroid-XU4, PX4, camera, TeraRanger
+l_body_m: 0.12
+h_body_m: 0.06
+r_body_m: [0.0, 0.0, 0.0]
+m_arm_kg: 0.020           # carbon profile
+l_pivot_m: 0.03
+b_arm_m: 0.1437
+w_arm_m: 0.012
+h_arm_m: 0.012
+m_mot_kg: 0.045           # RCTimer MT2830
+r_mot_m: 0.017
+h_mot_m: 0.02
+m_rot_kg: 0.005
+r_rot_m: 0.0889           # 7" propeller
+h_rot_m: 0.005
+rotor_z_offset_m: 0.0
+theta_rad: [0.7853981633974483, 0.7853981633974483, 0.7853981633974483, 0.7853981633974483]
+spin: [1.0, -1.0, 1.0, -1.0]
+k_drag_m: 0.016
+alpha_s: 0.03
+f_min_N: 0.1
+f_max_N: 6.5              # thrust/weight ≈ 3.2
+motor_tilt_rad: 0.0
+drag_linear_Nspm: [0.12, 0.12, 0.18]
+servo_rate_radps: 6.0
+servo_omega_n: 200.0

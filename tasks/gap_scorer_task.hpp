@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scores a `gap` run (sim only), 100 Hz: collision of the vehicle's real extents with the gap
+// frame (sim::GapCollisionMonitor), the position and velocity error against the reference when
+// the reference passes the gap plane (t = t_c, Table A.1), and recovery to hover afterwards.
+#pragma once
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "core/channel.hpp"
+#include "core/msg/gap_description.hpp"
+#include "core/msg/mission_status.hpp"
+#include "core/msg/reference.hpp"
+#include "core/msg/state_estimate.hpp"
+#include "core/msg/vehicle.hpp"
+#include "core/time.hpp"
+#include "sim/gap_frame.hpp"
+#include "tasks/scorer_task.hpp"
+
+namespace swiftlet::tasks {
+
+class GapScorerTask final : public ScorerTask {
+ public:
+  struct Inputs {
+    Channel<msg::StateEstimate>& truth;
+    Channel<msg::ReferenceSegment>& reference;
+    Channel<msg::MissionStatus>& status;
+  };
+  GapScorerTask(Inputs in, const msg::GapDescription& gap, const msg::VehicleDescription& vehicle,
+                int64_t time_limit_ns, std::atomic<bool>& stop);
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override;
+  bool success() const override;
+  std::string failure_reason() const override;
+  nlohmann::ordered_json metrics() const override;
+
+ private:
+  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
+  Inputs in_;
+  msg::GapDescription gap_;
+  sim::GapCollisionMonitor monitor_;
+  int64_t time_limit_ns_;
+  std::atomic<bool>& stop_;
+  msg::ReferenceSegment reference_;
+  msg::MissionStatus status_;
+  std::optional<double> prev_ref_side_;
+  std::optional<double> pos_err_at_gap_m_, vel_err_at_gap_mps_;
+  bool saw_recover_ = false;
+  bool recovered_ = false;
+  bool crashed_ = false;
+  bool done_ = false;
+  int64_t done_ns_ = -1;
+  std::string failure_;
+};
+
+}  // namespace swiftlet::tasks

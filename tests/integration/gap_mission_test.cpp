@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: Apache-2.0
+// Lockstep `gap` missions (oracle perception) through the real binary at a few inclinations:
+// the vehicle passes the 80 × 28 cm gap without touching it, close to the planned state at the
+// gap (Table A.1: 0.06 m mean in real flight), and recovers to hover.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "run_swiftlet.hpp"
+
+namespace swiftlet::testing {
+namespace {
+
+struct Inclination {
+  double roll_deg, pitch_deg;
+};
+
+class GapMission : public ::testing::TestWithParam<Inclination> {};
+
+TEST_P(GapMission, PassesWithoutCollisionAndRecovers) {
+  const auto [roll, pitch] = GetParam();
+  const auto dir = fresh_dir("gap_" + std::to_string(static_cast<int>(roll)) + "_" + std::to_string(static_cast<int>(pitch)));
+  const RunResult r = run_swiftlet("sim gap --seed 3 --set gap.roll_deg=" + std::to_string(roll) +
+                                   " --set gap.pitch_deg=" + std::to_string(pitch) + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  const auto& m = s["metrics"];
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
+  EXPECT_DOUBLE_EQ(m["gap_roll_deg"].get<double>(), roll);
+  EXPECT_DOUBLE_EQ(m["gap_pitch_deg"].get<double>(), pitch);
+  EXPECT_FALSE(m["collided"].get<bool>());
+  EXPECT_TRUE(m["passed"].get<bool>());
+  EXPECT_TRUE(m["recovered"].get<bool>());
+  EXPECT_LE(m["pos_err_at_gap_m"].get<double>(), 0.06);
+  EXPECT_GT(m["min_clearance_m"].get<double>(), 0.0);
+  RecordProperty("pos_err_at_gap_m", std::to_string(m["pos_err_at_gap_m"].get<double>()));
+  RecordProperty("vel_err_at_gap_mps", std::to_string(m["vel_err_at_gap_mps"].get<double>()));
+  EXPECT_EQ(s["tasks"]["rate_loop"]["overruns"].get<int>(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inclinations, GapMission,
+                         ::testing::Values(Inclination{0, 0}, Inclination{45, 0}, Inclination{30, 30}),
+                         [](const ::testing::TestParamInfo<Inclination>& p) {
+                           return "roll" + std::to_string(static_cast<int>(p.param.roll_deg)) + "_pitch" +
+                                  std::to_string(static_cast<int>(p.param.pitch_deg));
+                         });
+
+TEST(GapMissionInput, CameraModeAndBadAnglesAreRejected) {
+  const auto dir = fresh_dir("gap_bad");
+  RunResult r = run_swiftlet("sim gap --set perception.mode=camera --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, ::testing::HasSubstr("perception.mode"));
+  r = run_swiftlet("sim gap --set perception.mode=sonar --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, ::testing::HasSubstr("oracle|camera"));
+  r = run_swiftlet("sim gap --set gap.roll_deg=120 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, ::testing::HasSubstr("gap.roll_deg"));
+}
+
+}  // namespace
+}  // namespace swiftlet::testing
