@@ -27,11 +27,6 @@ void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::ve
 }
 
 void check_vehicle(const msg::VehicleDescription& v, const ParamOrigins& origins, std::vector<std::string>& errors) {
-  if (v.motor_tilt_rad != 0.0) {
-    errors.push_back(origins.where("motor_tilt_rad") +
-                     ": key 'motor_tilt_rad': tilted motors are simulated but not yet modelled by the control "
-                     "allocation; must be 0");
-  }
   if (v.f_max_N <= v.f_min_N) errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': must exceed f_min_N");
   if (4.0 * v.f_max_N <= v.total_mass_kg() * 9.81) {
     errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': four rotors cannot lift the vehicle's " +

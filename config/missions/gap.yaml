@@ -24,11 +24,17 @@ gap_mission:
   traverse:
     v0_max_mps: 3.0
     d_min_m: 0.25
+  approach:
+    # Plan within what the controller commands (max_rate_radps below), and stop replanning in the
+    # last 0.3 s: corrections that late demand jerks the vehicle cannot follow (A.5.1).
+    replan_min_duration_s: 0.3
+    limits:
+      omega_max_radps: 8.0
 position_controller:
   k_p: [10.0, 10.0, 12.0]
   k_v: [5.0, 5.0, 6.0]
   k_tilt: 12.0
-  max_rate_radps: 10.0
+  max_rate_radps: 15.0
   max_tilt_rad: 1.2
 imu:
   sigma_acc_noise: 0.02

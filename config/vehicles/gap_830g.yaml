@@ -3,8 +3,7 @@
 # the arm model of E.12 with the arms fixed at π/4. 55 cm is the diagonal tip-to-tip span,
 # 2·(√2·(l + b·sin π/4) + r_rot); along body y the vehicle is 44 cm wide, so it passes the 80 cm
 # side of the gap with 18 cm to spare each side, and its 12 cm height the 28 cm side with 8 cm.
-# The thesis tilts the motors 15° for three times the yaw authority; the allocation does not
-# model tilt yet, so this vehicle flies untilted (motor_tilt_rad must be 0 — see sim_config).
+# Motors tilted 15° about their arms (A.4.1): ~3.7x the yaw authority for 3.4% of the thrust.
 name: gap_830g
 m_body_kg: 0.550          # frame centre, battery, Odroid-XU4, PX4, camera, TeraRanger
 l_body_m: 0.12
@@ -28,7 +27,7 @@ k_drag_m: 0.016
 alpha_s: 0.03
 f_min_N: 0.1
 f_max_N: 6.5              # thrust/weight ≈ 3.2
-motor_tilt_rad: 0.0
+motor_tilt_rad: 0.2617993877991494   # 15°
 drag_linear_Nspm: [0.12, 0.12, 0.18]
 servo_rate_radps: 6.0
 servo_omega_n: 200.0

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 namespace swiftlet::control {
 namespace {
 
@@ -88,14 +90,21 @@ MorphologyModel compute_morphology(const msg::VehicleDescription& v,
   }
   m.J_B = 0.5 * (m.J_B + m.J_B.transpose());
 
-  // E.11–E.12: (r_i - r_CoG) x f_i e_z = f_i (d_y, -d_x, 0); yaw from the rotor drag torque.
+  // E.11–E.12 with the thrust axis t_i of each rotor: torque (r_i - r_CoG) x f_i t_i plus the
+  // drag torque -spin_i k f_i t_i. Untilted, t_i = e_z and this is E.12's M_xy plus the usual yaw
+  // row. Tilted motors (A.4.1) lean t_i about the arm by motor_tilt_rad, in the sense of the
+  // rotor's spin, so the lever arm adds to the drag torque: about 3x the yaw authority for a
+  // cos(15°) = 3.4% loss of collective thrust. (Their in-plane forces cancel at equal thrusts.)
+  const double ca = std::cos(v.motor_tilt_rad), sa = std::sin(v.motor_tilt_rad);
   for (int i = 0; i < 4; ++i) {
     const auto k = static_cast<size_t>(i);
     const Eigen::Vector3d d = m.r_rotor_B[k] - m.r_CoG_B;
-    m.allocation(0, i) = 1.0;
-    m.allocation(1, i) = d.y();
-    m.allocation(2, i) = -d.x();
-    m.allocation(3, i) = -v.spin[k] * v.k_drag_m;
+    const Eigen::Vector3d dir = arm_direction_B(i, theta_rad[k]);
+    const Eigen::Vector3d normal(-dir.y(), dir.x(), 0.0);  // in-plane normal of the arm, e_z x dir
+    const Eigen::Vector3d t = -v.spin[k] * sa * normal + ca * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d tau = d.cross(t) - v.spin[k] * v.k_drag_m * t;
+    m.allocation(0, i) = t.z();
+    m.allocation.block<3, 1>(1, i) = tau;
   }
   return m;
 }

@@ -2,6 +2,7 @@
 #include "pipelines/control/morphology_model.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -180,6 +181,31 @@ TEST(MorphologyModel, FoldingChangesInertiaAsExpected) {
   EXPECT_LT(h.J_B(0, 0), x.J_B(0, 0));
   // O folds everything in: smallest inertia about every axis.
   for (int i = 0; i < 3; ++i) EXPECT_LT(o.J_B(i, i), x.J_B(i, i));
+}
+
+}  // namespace
+}  // namespace swiftlet::control
+
+namespace swiftlet::control {
+namespace {
+
+// Tilted motors (A.4.1, gap_830g): 15° of tilt keeps the collective thrust within 3.4% and gives
+// several times the yaw authority, with the tilt's yaw torques cancelling at equal thrusts.
+TEST(MorphologyModel, TiltedMotorsAddYawAuthority) {
+  msg::VehicleDescription v = test::foldable_vehicle();
+  const MorphologyModel flat = compute_morphology(v, test::kThetaX);
+  v.motor_tilt_rad = 15.0 * std::numbers::pi / 180.0;
+  const MorphologyModel tilted = compute_morphology(v, test::kThetaX);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(tilted.allocation(0, i), std::cos(v.motor_tilt_rad), 1e-12);
+    EXPECT_GT(std::abs(tilted.allocation(3, i)), 2.5 * std::abs(flat.allocation(3, i)));
+    EXPECT_EQ(std::signbit(tilted.allocation(3, i)), std::signbit(flat.allocation(3, i)));  // same sense
+  }
+  // Equal thrusts: no net yaw torque (the tilt of CCW and CW rotors cancels), nor roll/pitch.
+  const Eigen::Vector4d wrench = tilted.allocation * Eigen::Vector4d::Ones();
+  EXPECT_NEAR(wrench(1), 0.0, 1e-12);
+  EXPECT_NEAR(wrench(2), 0.0, 1e-12);
+  EXPECT_NEAR(wrench(3), 0.0, 1e-12);
 }
 
 }  // namespace
