@@ -6,14 +6,14 @@
 namespace swiftlet::tasks {
 
 FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
-  auto& imu_ekf = make<msg::ImuSample>("imu->ekf", 64);
-  auto& imu_rate = make<msg::ImuSample>("imu->rate_loop", 16);
-  auto& pose_ekf = make<msg::PoseMeasurement>("pose->ekf", 16);
-  auto& est_ctrl = make<msg::StateEstimate>("ekf->controller", 8);
-  auto& est_rate = make<msg::StateEstimate>("ekf->rate_loop", 8);
-  auto& est_mission = make<msg::StateEstimate>("ekf->mission", 8);
-  auto& cmd_rate = make<msg::RateThrustCommand>("controller->rate_loop", 8);
-  auto& ref_ctrl = make<msg::ReferenceSegment>("mission->controller", 8);
+  auto& imu_ekf = channels_.make<msg::ImuSample>("imu->ekf", 64);
+  auto& imu_rate = channels_.make<msg::ImuSample>("imu->rate_loop", 16);
+  auto& pose_ekf = channels_.make<msg::PoseMeasurement>("pose->ekf", 16);
+  auto& est_ctrl = channels_.make<msg::StateEstimate>("ekf->controller", 8);
+  auto& est_rate = channels_.make<msg::StateEstimate>("ekf->rate_loop", 8);
+  auto& est_mission = channels_.make<msg::StateEstimate>("ekf->mission", 8);
+  auto& cmd_rate = channels_.make<msg::RateThrustCommand>("controller->rate_loop", 8);
+  auto& ref_ctrl = channels_.make<msg::ReferenceSegment>("mission->controller", 8);
 
   if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
     throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
@@ -60,10 +60,6 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*mission_);
 }
 
-std::vector<const ChannelBase*> FlightGraph::channels() const {
-  std::vector<const ChannelBase*> out;
-  for (const auto& c : channels_) out.push_back(c.get());
-  return out;
-}
+std::vector<const ChannelBase*> FlightGraph::channels() const { return channels_.list(); }
 
 }  // namespace swiftlet::tasks

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/channel_set.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/runtime.hpp"
@@ -49,15 +50,7 @@ class FlightGraph {
   Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
 
  private:
-  template <class T>
-  Channel<T>& make(const char* name, size_t capacity) {
-    auto ch = std::make_unique<Channel<T>>(name, capacity);
-    Channel<T>& ref = *ch;
-    channels_.push_back(std::move(ch));
-    return ref;
-  }
-
-  std::vector<std::unique_ptr<ChannelBase>> channels_;
+  ChannelSet channels_;
   control::RateController rate_controller_;
   estimation::Ekf ekf_;
   std::unique_ptr<mission::Mission> mission_logic_;

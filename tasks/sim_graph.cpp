@@ -10,13 +10,13 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   const uint64_t imu_seed = seed * 0x9E3779B97F4A7C15ULL + 1;
   const uint64_t pose_seed = seed * 0x9E3779B97F4A7C15ULL + 2;
 
-  auto& motor = make<msg::MotorCommand>("rate_loop->plant", 8);
-  auto& arm = make<msg::ArmCommand>("servo->plant", 8);
-  auto& plant_imu = make<msg::ImuSample>("plant->sensor_io.imu", 64);
-  auto& plant_pose = make<msg::PoseMeasurement>("plant->sensor_io.pose", 16);
-  auto& truth = make<msg::StateEstimate>("plant->scorer.truth", 256);
-  auto& ref_scorer = make<msg::ReferenceSegment>("mission->scorer.reference", 16);
-  auto& status_scorer = make<msg::MissionStatus>("mission->scorer.status", 8);
+  auto& motor = channels_.make<msg::MotorCommand>("rate_loop->plant", 8);
+  auto& arm = channels_.make<msg::ArmCommand>("servo->plant", 8);
+  auto& plant_imu = channels_.make<msg::ImuSample>("plant->sensor_io.imu", 64);
+  auto& plant_pose = channels_.make<msg::PoseMeasurement>("plant->sensor_io.pose", 16);
+  auto& truth = channels_.make<msg::StateEstimate>("plant->scorer.truth", 256);
+  auto& ref_scorer = channels_.make<msg::ReferenceSegment>("mission->scorer.reference", 16);
+  auto& status_scorer = channels_.make<msg::MissionStatus>("mission->scorer.status", 8);
 
   plant_ = std::make_unique<sim::QuadrotorPlant>(cfg_.vehicle, cfg_.plant);
   imu_model_ = std::make_unique<sim::ImuModel>(cfg_.imu, imu_seed);
@@ -52,8 +52,7 @@ void SimGraph::add_to(RuntimeBase& runtime) {
 }
 
 std::vector<const ChannelBase*> SimGraph::channels() const {
-  std::vector<const ChannelBase*> out;
-  for (const auto& c : channels_) out.push_back(c.get());
+  std::vector<const ChannelBase*> out = channels_.list();
   for (const auto* c : flight_->channels()) out.push_back(c);
   return out;
 }

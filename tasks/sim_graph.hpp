@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/channel_set.hpp"
 #include "core/recorder.hpp"
 #include "core/runtime.hpp"
 #include "sim/sim_drivers.hpp"
@@ -38,16 +39,8 @@ class SimGraph {
   const sim::PlantState& plant_state() const { return plant_->state(); }
 
  private:
-  template <class T>
-  Channel<T>& make(const char* name, size_t capacity) {
-    auto ch = std::make_unique<Channel<T>>(name, capacity);
-    Channel<T>& ref = *ch;
-    channels_.push_back(std::move(ch));
-    return ref;
-  }
-
   SimConfig cfg_;
-  std::vector<std::unique_ptr<ChannelBase>> channels_;
+  ChannelSet channels_;
   std::unique_ptr<sim::QuadrotorPlant> plant_;
   std::unique_ptr<sim::ImuModel> imu_model_;
   std::unique_ptr<sim::PoseSensor> pose_sensor_;

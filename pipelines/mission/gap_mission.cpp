@@ -5,35 +5,11 @@
 #include <numbers>
 
 #include "core/msg/reference_sampling.hpp"
-#include "pipelines/planning/min_jerk_primitive.hpp"
+#include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
 
 namespace {
-
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
-// `to` shifted by whole turns to lie within π of `from`, so interpolation takes the short way.
-double unwrap_near(double from, double to) {
-  return from + std::remainder(to - from, 2.0 * std::numbers::pi);
-}
-
-msg::ReferenceSegment hold(const Eigen::Vector3d& p, double yaw, int64_t t_ns, bool armed) {
-  msg::ReferenceSegment seg;
-  seg.header.stamp_ns = t_ns;
-  seg.t0_ns = t_ns;
-  seg.coeffs.col(0) = p;
-  seg.yaw0_rad = seg.yaw1_rad = yaw;
-  seg.armed = armed;
-  return seg;
-}
-
-msg::ReferenceSegment min_jerk(const planning::AxisState3& from, const planning::AxisState3& to, double T,
-                               double yaw0, double yaw1, int64_t t_ns) {
-  return planning::to_segment(planning::MinJerkPrimitive(from, to, T), t_ns, yaw0, unwrap_near(yaw0, yaw1), true);
-}
 
 double seconds(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
@@ -65,7 +41,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
   const double t_phase = seconds(t_ns - phase_t0_ns_);
   switch (phase_) {
     case Phase::Idle: {
-      ref_ = hold(x.p_WB, yaw_of(x.q_WB), t_ns, false);
+      ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
       if (!x.valid) {
         first_valid_ns_ = -1;
         break;
@@ -76,14 +52,14 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
         planning::AxisState3 a, b;
         a.p = x.p_WB;
         b.p = params_.hover_W;
-        ref_ = min_jerk(a, b, params_.takeoff_time_s, yaw_, yaw_, t_ns);
+        ref_ = min_jerk_segment(a, b, params_.takeoff_time_s, yaw_, yaw_, t_ns);
         enter(Phase::Takeoff, msg::MissionMode::Takeoff, t_ns);
       }
       break;
     }
     case Phase::Takeoff:
       if (t_phase >= params_.takeoff_time_s) {
-        ref_ = hold(params_.hover_W, yaw_, t_ns, true);
+        ref_ = hold_segment(params_.hover_W, yaw_, t_ns, true);
         enter(Phase::Settle, msg::MissionMode::Hover, t_ns);
       }
       break;
@@ -92,7 +68,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
         traverse_ = planning::plan_traverse(gap_, params_.traverse);
         const bool ok = traverse_.ok && planner_->plan(params_.hover_W, gap_, traverse_).ok;
         if (!ok) {
-          ref_ = hold(params_.hover_W, yaw_, t_ns, true);
+          ref_ = hold_segment(params_.hover_W, yaw_, t_ns, true);
           enter(Phase::Failed, msg::MissionMode::Failsafe, t_ns);
           break;
         }
@@ -102,14 +78,14 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
         a.p = params_.hover_W;
         b.p = planner_->current().prim.position(0.0);
         const double yaw_start = unwrap_near(yaw_, planner_->yaw_at(0.0));
-        ref_ = min_jerk(a, b, params_.transfer_time_s, yaw_, yaw_start, t_ns);
+        ref_ = min_jerk_segment(a, b, params_.transfer_time_s, yaw_, yaw_start, t_ns);
         yaw_ = yaw_start;
         enter(Phase::Transfer, msg::MissionMode::Hover, t_ns);
       }
       break;
     case Phase::Transfer:
       if (t_phase >= params_.transfer_time_s) {
-        ref_ = hold(planner_->current().prim.position(0.0), yaw_, t_ns, true);
+        ref_ = hold_segment(planner_->current().prim.position(0.0), yaw_, t_ns, true);
         enter(Phase::StartSettle, msg::MissionMode::Hover, t_ns);
       }
       break;
@@ -126,7 +102,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
       if (t_remaining <= 0.0) {
         // Hand over to the ballistic traverse from its planned initial state (A.5).
         traverse_yaw_ = unwrap_near(yaw_, ref_.yaw1_rad);
-        msg::ReferenceSegment seg = hold(traverse_.p0, traverse_yaw_, t_ns, true);
+        msg::ReferenceSegment seg = hold_segment(traverse_.p0, traverse_yaw_, t_ns, true);
         seg.duration_s = traverse_.t_exit_s;
         seg.coeffs.col(1) = traverse_.v0;
         seg.coeffs.col(2) = 0.5 * traverse_.a;
@@ -161,13 +137,13 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
         a.a = traverse_.a;
         b.p = a.p + 0.5 * params_.recover_time_s * a.v;  // the distance a min-jerk stop covers
         rest_W_ = b.p;
-        ref_ = min_jerk(a, b, params_.recover_time_s, traverse_yaw_, traverse_yaw_, t_ns);
+        ref_ = min_jerk_segment(a, b, params_.recover_time_s, traverse_yaw_, traverse_yaw_, t_ns);
         enter(Phase::Recover, msg::MissionMode::Recover, t_ns);
       }
       break;
     case Phase::Recover:
       if (t_phase >= params_.recover_time_s) {
-        ref_ = hold(rest_W_, traverse_yaw_, t_ns, true);
+        ref_ = hold_segment(rest_W_, traverse_yaw_, t_ns, true);
         enter(Phase::FinalHover, msg::MissionMode::Hover, t_ns);
       }
       break;

@@ -3,36 +3,10 @@
 
 #include <cmath>
 
-#include "pipelines/planning/min_jerk_primitive.hpp"
+#include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
 
-namespace {
-
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
-msg::ReferenceSegment hold(const Eigen::Vector3d& p, double yaw, int64_t t_ns, bool armed) {
-  msg::ReferenceSegment seg;
-  seg.header.stamp_ns = t_ns;
-  seg.t0_ns = t_ns;
-  seg.duration_s = 0.0;
-  seg.coeffs.col(0) = p;
-  seg.yaw0_rad = seg.yaw1_rad = yaw;
-  seg.armed = armed;
-  return seg;
-}
-
-msg::ReferenceSegment min_jerk(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double T, double yaw,
-                               int64_t t_ns) {
-  planning::AxisState3 a, b;
-  a.p = from;
-  b.p = to;
-  return planning::to_segment(planning::MinJerkPrimitive(a, b, T), t_ns, yaw, yaw, true);
-}
-
-}  // namespace
 
 void HoverMission::enter(msg::MissionMode mode, int64_t t_ns) {
   mode_ = mode;
@@ -45,7 +19,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
   const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
   switch (mode_) {
     case msg::MissionMode::Idle:
-      ref_ = hold(x.p_WB, yaw_of(x.q_WB), t_ns, false);
+      ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
       if (!x.valid) {
         first_valid_ns_ = -1;
         break;
@@ -56,7 +30,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
         yaw_ = yaw_of(x.q_WB);
         const Eigen::Vector3d above = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
         hover_point_W_ = above + params_.waypoint_offset_m;
-        ref_ = min_jerk(start_W_, above, params_.takeoff_time_s, yaw_, t_ns);
+        ref_ = min_jerk_segment(start_W_, above, params_.takeoff_time_s, yaw_, t_ns);
         enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
@@ -64,8 +38,8 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       if (t_mode >= params_.takeoff_time_s) {
         const Eigen::Vector3d above = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
         ref_ = (hover_point_W_ - above).norm() > 1e-6
-                   ? min_jerk(above, hover_point_W_, params_.transfer_time_s, yaw_, t_ns)
-                   : hold(hover_point_W_, yaw_, t_ns, true);
+                   ? min_jerk_segment(above, hover_point_W_, params_.transfer_time_s, yaw_, t_ns)
+                   : hold_segment(hover_point_W_, yaw_, t_ns, true);
         enter(msg::MissionMode::Hover, t_ns);
       }
       break;
@@ -74,7 +48,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       if (t_mode >= transfer + params_.hover_time_s) {
         Eigen::Vector3d low = hover_point_W_;
         low.z() = start_W_.z() + params_.land_approach_height_m;
-        ref_ = min_jerk(hover_point_W_, low, params_.land_time_s, yaw_, t_ns);
+        ref_ = min_jerk_segment(hover_point_W_, low, params_.land_time_s, yaw_, t_ns);
         enter(msg::MissionMode::Land, t_ns);
       }
       break;
@@ -86,7 +60,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
         // Constant-speed descent, long enough to reach well below the ground: contact ends it.
         Eigen::Vector3d low = hover_point_W_;
         low.z() = start_W_.z() + params_.land_approach_height_m;
-        ref_ = hold(low, yaw_, t_ns, true);
+        ref_ = hold_segment(low, yaw_, t_ns, true);
         ref_.duration_s = 60.0;
         ref_.coeffs.col(1) = Eigen::Vector3d(0, 0, -params_.touchdown_speed_mps);
       }
@@ -95,7 +69,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       if (t_ns >= descent_t0 && low && still) {
         if (touchdown_since_ns_ < 0) touchdown_since_ns_ = t_ns;
         if (static_cast<double>(t_ns - touchdown_since_ns_) * 1e-9 >= params_.touchdown_hold_s) {
-          ref_ = hold(x.p_WB, yaw_, t_ns, false);
+          ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
           enter(msg::MissionMode::Landed, t_ns);
         }
       } else {
