@@ -26,8 +26,15 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf},
                                         std::vector<Channel<msg::StateEstimate>*>{&est_ctrl, &est_rate, &est_mission},
                                         imu_to_estimate_ns);
-  controller_ = std::make_unique<ControllerTask>(cfg.position_controller, ControllerTask::Inputs{est_ctrl, ref_ctrl},
-                                                 cmd_rate, imu_to_command_ns);
+  if (cfg.controller.type == ControllerChoice::Type::Pampc) {
+    pampc_ = std::make_unique<control::pampc::PampcRti>();
+    if (!pampc_->init(cfg.mpc)) throw std::runtime_error("mpc: horizon does not match the compiled solver");
+    mpc_ = std::make_unique<MpcTask>(*pampc_, cfg.position_controller, s_to_ns(cfg.controller.deadline_ms * 1e-3),
+                                     MpcTask::Inputs{est_ctrl, ref_ctrl}, cmd_rate, imu_to_command_ns);
+  } else {
+    controller_ = std::make_unique<ControllerTask>(cfg.position_controller, ControllerTask::Inputs{est_ctrl, ref_ctrl},
+                                                   cmd_rate, imu_to_command_ns);
+  }
   MissionTask::Outputs mission_out{{&ref_ctrl}, {}};
   if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
@@ -43,7 +50,9 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
     sensor_io_->record_to(&recorder->add_topic<msg::ImuSample>("/imu", 256),
                           &recorder->add_topic<msg::PoseMeasurement>("/pose", 32));
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
-    controller_->record_to(&recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32));
+    auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
+    if (controller_) controller_->record_to(&rate_topic);
+    if (mpc_) mpc_->record_to(&rate_topic);
     rate_loop_->record_to(&recorder->add_topic<msg::MotorCommand>("/motor_command", 256));
     mission_->record_to(&recorder->add_topic<msg::ReferenceSegment>("/reference", 16),
                         &recorder->add_topic<msg::MissionStatus>("/mission_status", 16));
@@ -56,7 +65,8 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*sensor_io_);
   runtime.add(*rate_loop_);
   runtime.add(*ekf_task_);
-  runtime.add(*controller_);
+  if (controller_) runtime.add(*controller_);
+  if (mpc_) runtime.add(*mpc_);
   runtime.add(*mission_);
 }
 

@@ -20,6 +20,7 @@
 #include "core/runtime.hpp"
 #include "drivers/interfaces.hpp"
 #include "tasks/controller_task.hpp"
+#include "tasks/mpc_task.hpp"
 #include "tasks/ekf_task.hpp"
 #include "tasks/mission_task.hpp"
 #include "tasks/rate_loop_task.hpp"
@@ -48,6 +49,7 @@ class FlightGraph {
   Histogram imu_to_motor_ns;       // IMU sample entering sensor_io → motor command written
   Histogram imu_to_estimate_ns;    // … → estimate published by the EKF
   Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
+  const MpcTask* mpc() const { return mpc_.get(); }
 
  private:
   ChannelSet channels_;
@@ -57,7 +59,9 @@ class FlightGraph {
   std::unique_ptr<SensorIoTask> sensor_io_;
   std::unique_ptr<RateLoopTask> rate_loop_;
   std::unique_ptr<EkfTask> ekf_task_;
-  std::unique_ptr<ControllerTask> controller_;
+  std::unique_ptr<ControllerTask> controller_;  // one of these two fills the 100 Hz slot
+  std::unique_ptr<control::pampc::PampcRti> pampc_;
+  std::unique_ptr<MpcTask> mpc_;
   std::unique_ptr<MissionTask> mission_;
 };
 

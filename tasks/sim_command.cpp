@@ -113,6 +113,11 @@ int run_sim(const SimArgs& args) {
                                                           {"imu_to_estimate", &flight.imu_to_estimate_ns},
                                                           {"imu_to_command", &flight.imu_to_command_ns}};
   auto summary = make_summary(info, metrics, *runtime, latencies, channels);
+  if (const MpcTask* mpc = flight.mpc()) {
+    const auto& st = mpc->stats();
+    summary["mpc"] = {{"solves", st.solves}, {"failures", st.failures}, {"overruns", st.overruns},
+                      {"solve_us", histogram_us(st.solve_ns)}};
+  }
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
   }

@@ -15,6 +15,10 @@ const std::vector<std::string>& known_missions() {
 namespace {
 
 void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::vector<std::string>& errors) {
+  if (cfg.mpc.model.horizon_n != control::pampc::kHorizon) {
+    errors.push_back(origins.where("mpc.model.horizon_n") + ": key 'mpc.model.horizon_n': must be " +
+                     std::to_string(control::pampc::kHorizon) + " (the horizon the solver is compiled for)");
+  }
   if (cfg.perception.mode == PerceptionParams::Mode::Camera) {
     errors.push_back(origins.where("perception.mode") +
                      ": key 'perception.mode': 'camera' (gap detection from the fisheye camera) is not available yet; "

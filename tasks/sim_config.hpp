@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/msg/vehicle.hpp"
+#include "pipelines/control/pampc/pampc_rti.hpp"
 #include "pipelines/control/position_controller.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "pipelines/estimation/ekf.hpp"
@@ -31,6 +32,17 @@ struct PerceptionParams {
   }
 };
 
+// Which outer-loop controller runs in the 100 Hz slot.
+struct ControllerChoice {
+  enum class Type { Position, Pampc };
+  Type type = Type::Position;
+  double deadline_ms = 5.0;  // an MPC solve longer than this counts as an overrun
+  template <class V> void visit(V& v) {
+    v.choice("type", type, {{"position", Type::Position}, {"pampc", Type::Pampc}}, "position | pampc");
+    v.num("deadline_ms", deadline_ms, 0.1, 10.0, "MPC solve deadline, ms");
+  }
+};
+
 struct SimConfig {
   std::string mission;          // from the command line
   std::string vehicle_file = "foldable_580g";
@@ -39,7 +51,9 @@ struct SimConfig {
   sim::ImuModelParams imu;
   sim::PoseSensorParams pose;
   estimation::EkfParams ekf;
+  ControllerChoice controller;
   control::PositionControllerParams position_controller;
+  control::pampc::PampcRtiParams mpc;
   control::RateControllerParams rate_controller;
   mission::HoverMissionParams hover;
   mission::GapMissionParams gap_mission;
@@ -54,7 +68,9 @@ struct SimConfig {
     v.section("imu", imu);
     v.section("pose_sensor", pose);
     v.section("ekf", ekf);
+    v.section("controller", controller);
     v.section("position_controller", position_controller);
+    v.section("mpc", mpc);
     v.section("rate_controller", rate_controller);
     v.section("hover", hover);
     v.section("gap_mission", gap_mission);
