@@ -14,6 +14,7 @@ bool PampcRti::init(const PampcRtiParams& params) {
 }
 
 void PampcRti::reset(const StateVec& x) {
+  have_warm_ = false;
   InputVec hover = InputVec::Zero();
   hover(0) = model_.params().gravity_mps2;
   for (auto& xk : x_) xk = x;
@@ -65,9 +66,18 @@ PampcRti::Result PampcRti::feedback(const StateVec& x_hat) {
   qp_.x0 = x_hat - x_[0];
   // The state's quaternion is a plain 4-vector: use the sign of the estimate nearest the guess.
   if (x_hat.segment<4>(3).dot(x_[0].segment<4>(3)) < 0.0) qp_.x0.segment<4>(3) = -x_hat.segment<4>(3) - x_[0].segment<4>(3);
-  res.qp = solver_.solve(qp_);
-  if (!res.qp.solved()) return res;
+  // Ticks are 10 ms apart on a 100 ms grid, so the active set and multipliers barely move between
+  // QPs: warm-start from the last ones (steps zero, the guess already holds the last update).
+  res.qp = have_warm_ ? solver_.solve(qp_, warm_) : solver_.solve(qp_);
+  if (!res.qp.solved()) {
+    have_warm_ = false;
+    return res;
+  }
   const auto& sol = solver_.solution();
+  warm_ = sol;
+  for (auto& dx : warm_.x) dx.setZero();
+  for (auto& du : warm_.u) du.setZero();
+  have_warm_ = true;
   bool finite = true;
   for (int k = 0; k <= kHorizon; ++k) {
     const auto i = static_cast<size_t>(k);

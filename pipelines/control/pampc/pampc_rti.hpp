@@ -59,6 +59,8 @@ class PampcRti {
   PampcModel model_{PampcModelParams{}};
   Solver solver_;
   Qp qp_;
+  Solver::Solution warm_;  // last QP's multipliers with zero steps: the next QP's warm start
+  bool have_warm_ = false;
   std::array<StateVec, kHorizon + 1> x_{};
   std::array<InputVec, kHorizon> u_{};
   std::array<StageReference, kHorizon + 1> refs_{};
