@@ -19,7 +19,15 @@ inline constexpr int kHorizon = 20;
 
 struct PampcRtiParams {
   PampcModelParams model;
-  RiccatiIpmParams qp;
+  // One RTI only needs the QP to the accuracy of its linearization: looser than the solver's
+  // stand-alone defaults, which saves interior-point iterations every tick.
+  RiccatiIpmParams qp = [] {
+    RiccatiIpmParams p;
+    p.tol_stationarity = 1e-6;
+    p.tol_feasibility = 1e-7;
+    p.tol_complementarity = 1e-7;
+    return p;
+  }();
   template <class V> void visit(V& v) {
     v.section("model", model);
     v.section("qp", qp);
