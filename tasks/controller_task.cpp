@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/controller_task.hpp"
 
-#include "core/clock.hpp"
 #include "core/msg/reference_sampling.hpp"
 
 namespace swiftlet::tasks {
@@ -14,13 +13,7 @@ void ControllerTask::step(const Tick& tick) {
   if (reference_.armed && estimate_.valid) {
     cmd = control::position_control(estimate_, msg::sample(reference_, tick.now_ns), params_);
   }
-  cmd.header.stamp_ns = tick.now_ns;
-  cmd.header.seq = seq_++;
-  cmd.header.trace_id = estimate_.header.trace_id;
-  cmd.header.wall_ns = estimate_.header.wall_ns;
-  out_.push(cmd);
-  if (fresh && estimate_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - estimate_.header.wall_ns);
-  if (rec_ != nullptr) rec_->push(tick.now_ns, cmd);
+  out_.publish(tick, cmd, estimate_.header, fresh);
 }
 
 }  // namespace swiftlet::tasks

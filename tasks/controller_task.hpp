@@ -10,6 +10,7 @@
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
+#include "tasks/rate_command_output.hpp"
 #include "core/time.hpp"
 #include "pipelines/control/position_controller.hpp"
 
@@ -23,22 +24,19 @@ class ControllerTask final : public Task {
   };
   ControllerTask(const control::PositionControllerParams& params, Inputs in, Channel<msg::RateThrustCommand>& out,
                  Histogram& imu_to_command_ns)
-      : params_(params), in_(in), out_(out), latency_(imu_to_command_ns) {}
+      : params_(params), in_(in), out_(out, imu_to_command_ns) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
-  void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { rec_ = topic; }
+  void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { out_.record_to(topic); }
 
  private:
   TaskSpec spec_{"controller", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
   control::PositionControllerParams params_;
   Inputs in_;
-  Channel<msg::RateThrustCommand>& out_;
-  Histogram& latency_;
+  RateCommandOutput out_;
   const uint16_t stage_controller_ = trace_name("controller");
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
-  uint64_t seq_ = 0;
-  Recorder::Topic<msg::RateThrustCommand>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

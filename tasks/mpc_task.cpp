@@ -9,7 +9,7 @@ namespace swiftlet::tasks {
 
 MpcTask::MpcTask(control::pampc::PampcRti& mpc, const control::PositionControllerParams& fallback,
                  int64_t deadline_ns, Inputs in, Channel<msg::RateThrustCommand>& out, Histogram& imu_to_command_ns)
-    : mpc_(mpc), fallback_(fallback), deadline_ns_(deadline_ns), in_(in), out_(out), latency_(imu_to_command_ns) {}
+    : mpc_(mpc), fallback_(fallback), deadline_ns_(deadline_ns), in_(in), out_(out, imu_to_command_ns) {}
 
 void MpcTask::step(const Tick& tick) {
   const bool fresh = in_.estimate.pop_latest(estimate_);
@@ -49,13 +49,7 @@ void MpcTask::step(const Tick& tick) {
   } else {
     active_ = false;
   }
-  cmd.header.stamp_ns = tick.now_ns;
-  cmd.header.seq = seq_++;
-  cmd.header.trace_id = estimate_.header.trace_id;
-  cmd.header.wall_ns = estimate_.header.wall_ns;
-  out_.push(cmd);
-  if (fresh && estimate_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - estimate_.header.wall_ns);
-  if (rec_ != nullptr) rec_->push(tick.now_ns, cmd);
+  out_.publish(tick, cmd, estimate_.header, fresh);
 }
 
 }  // namespace swiftlet::tasks

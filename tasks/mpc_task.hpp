@@ -11,6 +11,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
+#include "tasks/rate_command_output.hpp"
 #include "core/time.hpp"
 #include "pipelines/control/pampc/pampc_rti.hpp"
 #include "pipelines/control/position_controller.hpp"
@@ -33,7 +34,7 @@ class MpcTask final : public Task {
           Inputs in, Channel<msg::RateThrustCommand>& out, Histogram& imu_to_command_ns);
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
-  void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { rec_ = topic; }
+  void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { out_.record_to(topic); }
   const Stats& stats() const { return stats_; }
 
  private:
@@ -42,14 +43,11 @@ class MpcTask final : public Task {
   control::PositionControllerParams fallback_;
   int64_t deadline_ns_;
   Inputs in_;
-  Channel<msg::RateThrustCommand>& out_;
-  Histogram& latency_;
+  RateCommandOutput out_;
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
   bool active_ = false;
-  uint64_t seq_ = 0;
   Stats stats_;
-  Recorder::Topic<msg::RateThrustCommand>* rec_ = nullptr;
   const uint16_t stage_mpc_ = trace_name("controller");
 };
 
