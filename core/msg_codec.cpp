@@ -261,7 +261,8 @@ const std::string& Codec<msg::ReferenceSegment>::json_schema() {
       "ReferenceSegment",
       {{"header", kHeader}, {"t0_ns", kInteger}, {"duration_s", kNumber},
        {"coeffs", R"({"type":"object","description":"p(t) = sum_k c_k t^k per axis, k = 0..5","properties":{"x":{"type":"array","items":{"type":"number"}},"y":{"type":"array","items":{"type":"number"}},"z":{"type":"array","items":{"type":"number"}}}})"},
-       {"yaw0_rad", kNumber}, {"yaw1_rad", kNumber}, {"armed", kBool}});
+       {"yaw0_rad", kNumber}, {"yaw1_rad", kNumber}, {"armed", kBool}, {"poi_W", kVec3}, {"has_poi", kBool},
+       {"heading_free", kBool}});
   return s;
 }
 json Codec<msg::ReferenceSegment>::encode(const msg::ReferenceSegment& m) {
@@ -273,7 +274,8 @@ json Codec<msg::ReferenceSegment>::encode(const msg::ReferenceSegment& m) {
     c[axes[a]] = row;
   }
   return {{"header", header(m.header)}, {"t0_ns", m.t0_ns},       {"duration_s", m.duration_s}, {"coeffs", c},
-          {"yaw0_rad", m.yaw0_rad},     {"yaw1_rad", m.yaw1_rad}, {"armed", m.armed}};
+          {"yaw0_rad", m.yaw0_rad},     {"yaw1_rad", m.yaw1_rad}, {"armed", m.armed},
+          {"poi_W", vec3(m.poi_W)},      {"has_poi", m.has_poi},   {"heading_free", m.heading_free}};
 }
 bool Codec<msg::ReferenceSegment>::decode(const json& j, msg::ReferenceSegment& m, std::string& error) {
   Fields f(j, error);
@@ -300,6 +302,9 @@ bool Codec<msg::ReferenceSegment>::decode(const json& j, msg::ReferenceSegment& 
   f.num("yaw0_rad", m.yaw0_rad);
   f.num("yaw1_rad", m.yaw1_rad);
   f.num("armed", m.armed);
+  f.vec3("poi_W", m.poi_W);
+  f.num("has_poi", m.has_poi);
+  f.num("heading_free", m.heading_free);
   return f.ok();
 }
 

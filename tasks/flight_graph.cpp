@@ -28,7 +28,10 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
                                         imu_to_estimate_ns);
   if (cfg.controller.type == ControllerChoice::Type::Pampc) {
     pampc_ = std::make_unique<control::pampc::PampcRti>();
-    if (!pampc_->init(cfg.mpc)) throw std::runtime_error("mpc: horizon does not match the compiled solver");
+    control::pampc::PampcRtiParams mpc = cfg.mpc;
+    mpc.model.p_BC_m = cfg.vehicle.camera.p_BC_m;  // the vehicle's camera is the MPC's camera (B.4)
+    mpc.model.q_BC = cfg.vehicle.camera.q_BC_wxyz();
+    if (!pampc_->init(mpc)) throw std::runtime_error("mpc: horizon does not match the compiled solver");
     mpc_ = std::make_unique<MpcTask>(*pampc_, cfg.position_controller, s_to_ns(cfg.controller.deadline_ms * 1e-3),
                                      MpcTask::Inputs{est_ctrl, ref_ctrl}, cmd_rate, imu_to_command_ns);
   } else {

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // mpc, 100 Hz (the controller slot when controller.type = pampc): one SQP real-time iteration of
-// the perception-aware MPC (control::pampc::PampcRti, App. B.4) per tick on the newest estimate,
-// with stage references sampled from the mission's segment at t + k·dt. A failed, non-finite or
-// over-deadline solve is counted and that tick falls back to the flatness position controller.
+// the perception-aware MPC (control::pampc::PampcRti, App. B.4) per tick. The feedback phase
+// turns the newest estimate into the command, which goes out at once; then the preparation
+// phase linearizes and solves the QP for the state predicted one tick ahead, with stage
+// references sampled from the mission's segment at t + period + k·dt and the mission's point of
+// interest. A failed or non-finite preparation is counted and the next tick flies the flatness
+// position controller while the MPC restarts from the estimate; over-deadline ticks are counted.
 #pragma once
 #include "core/channel.hpp"
 #include "core/histogram.hpp"
@@ -25,10 +28,13 @@ class MpcTask final : public Task {
     Channel<msg::ReferenceSegment>& reference;
   };
   struct Stats {
-    uint64_t solves = 0;
-    uint64_t failures = 0;   // QP not solved / non-finite
-    uint64_t overruns = 0;   // solve longer than the deadline
-    Histogram solve_ns;
+    uint64_t solves = 0;          // ticks with an RTI (feedback + preparation)
+    uint64_t failures = 0;        // preparations whose QP failed or was non-finite
+    uint64_t fallback_ticks = 0;  // ticks flown by the position controller
+    uint64_t overruns = 0;        // feedback + preparation longer than the deadline
+    uint64_t qp_iterations = 0;   // interior-point iterations, summed over preparations
+    Histogram solve_ns;           // feedback + preparation
+    Histogram feedback_ns;        // estimate -> command
   };
   MpcTask(control::pampc::PampcRti& mpc, const control::PositionControllerParams& fallback, int64_t deadline_ns,
           Inputs in, Channel<msg::RateThrustCommand>& out, Histogram& imu_to_command_ns);
@@ -38,6 +44,9 @@ class MpcTask final : public Task {
   const Stats& stats() const { return stats_; }
 
  private:
+  // Stage references, point of interest and heading for a horizon starting at t_ns; then prepare.
+  bool prepare_for(int64_t t_ns, const control::pampc::StateVec& x0_pred);
+
   TaskSpec spec_{"mpc", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
   control::pampc::PampcRti& mpc_;
   control::PositionControllerParams fallback_;

@@ -115,8 +115,13 @@ int run_sim(const SimArgs& args) {
   auto summary = make_summary(info, metrics, *runtime, latencies, channels);
   if (const MpcTask* mpc = flight.mpc()) {
     const auto& st = mpc->stats();
-    summary["mpc"] = {{"solves", st.solves}, {"failures", st.failures}, {"overruns", st.overruns},
-                      {"solve_us", histogram_us(st.solve_ns)}};
+    summary["mpc"] = {{"solves", st.solves},
+                      {"failures", st.failures},
+                      {"fallback_ticks", st.fallback_ticks},
+                      {"overruns", st.overruns},
+                      {"solve_us", histogram_us(st.solve_ns)},
+                      {"feedback_us", histogram_us(st.feedback_ns)},
+                      {"qp_iterations_mean", st.solves > 0 ? static_cast<double>(st.qp_iterations) / static_cast<double>(st.solves) : 0.0}};
   }
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};

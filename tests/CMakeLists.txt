@@ -31,6 +31,12 @@ if(TARGET test_integration)
   add_dependencies(test_integration swiftlet)
 endif()
 
+# Reference solutions from a general NLP solver (Ipopt), for tests only: no production target
+# links it. Required, as tools/install-deps.sh installs it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+swiftlet_test(reference reference swiftlet_control PkgConfig::IPOPT)
+
 file(GLOB BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(BENCH_SRC)
 add_executable(swiftlet_bench ${BENCH_SRC})

@@ -9,6 +9,7 @@ PACKAGES=(
   libsimbody-dev zlib1g-dev libnlopt-cxx-dev
   nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
+  coinor-libipopt-dev
 )
 
 # npm ships inside some nodejs builds (NodeSource); Debian's separate npm package conflicts with

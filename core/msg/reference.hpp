@@ -28,6 +28,11 @@ struct ReferenceSegment {
   double yaw0_rad = 0.0;
   double yaw1_rad = 0.0;  // yaw moves linearly from yaw0 to yaw1 over the segment
   bool armed = false;     // false: motors off (before take-off, after touch-down)
+  // Perception objective for the perception-aware MPC (App. B.4): keep poi_W centred in the
+  // camera image. heading_free: the mission gives no heading, yaw is the MPC's to choose (B.5.2).
+  Eigen::Vector3d poi_W = Eigen::Vector3d::Zero();
+  bool has_poi = false;
+  bool heading_free = false;
 };
 
 }  // namespace swiftlet::msg

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "core/msg/camera.hpp"
+
 namespace swiftlet::msg {
 
 // Rotor i sits at the tip of arm i. Arm i turns about body z at its pivot; with the pivot offset
@@ -50,6 +52,7 @@ struct VehicleDescription {
   Eigen::Vector3d drag_linear_Nspm = Eigen::Vector3d(0.1, 0.1, 0.2);  // body-frame linear drag
   double servo_rate_radps = 6.0;  // servo slew rate
   double servo_omega_n = 200.0;   // servo position-loop natural frequency, rad/s
+  CameraDescription camera;       // the navigation camera
 
   double total_mass_kg() const { return m_body_kg + 4.0 * (m_arm_kg + m_mot_kg + m_rot_kg); }
 
@@ -82,6 +85,7 @@ struct VehicleDescription {
     v.num("drag_linear_Nspm", drag_linear_Nspm, 0.0, 10.0, "linear drag per body axis, N s/m");
     v.num("servo_rate_radps", servo_rate_radps, 0.1, 100.0, "servo slew rate, rad/s");
     v.num("servo_omega_n", servo_omega_n, 1.0, 2000.0, "servo loop natural frequency, rad/s");
+    v.section("camera", camera);
   }
 };
 

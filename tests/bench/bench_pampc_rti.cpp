@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // BM_PampcRtiIteration (DESIGN §6): one full SQP real-time iteration, N = 20, perception cost on
-// (preparation + feedback), and the feedback phase alone, in a hover-to-hover manoeuvre.
+// (preparation + feedback), and BM_PampcRtiFeedback, the feedback phase alone, in a closed-loop
+// hover-to-hover manoeuvre at the MPC's rate: each iteration the plant (the model with 3% less
+// thrust, so the feedback has an error to correct) advances 10 ms.
 #include <benchmark/benchmark.h>
 
 #include "pipelines/control/pampc/pampc_rti.hpp"
@@ -8,6 +10,8 @@
 namespace {
 
 using namespace swiftlet::control::pampc;
+
+constexpr double kTick = 0.01;
 
 StateVec hover_at(const Eigen::Vector3d& p) {
   StateVec x = StateVec::Zero();
@@ -26,25 +30,33 @@ void setup(PampcRti& mpc, StateVec& x) {
   target.x_ref = hover_at({1.0, 1.0, 1.0});
   target.u_ref(0) = 9.81;
   for (int k = 0; k <= kHorizon; ++k) mpc.set_reference(k, target);
+  mpc.prepare(x);
+}
+
+// Advances the plant one tick and restarts the manoeuvre once it has arrived.
+void advance(PampcRti& mpc, StateVec& x, const PampcRti::Result& r) {
+  InputVec u = r.ok ? r.u0 : InputVec(9.81, 0.0, 0.0, 0.0);
+  u(0) *= 0.97;
+  x = mpc.predict(x, u, kTick);
+  x.segment<4>(3).normalize();
+  if ((x.segment<3>(0) - Eigen::Vector3d(1.0, 1.0, 1.0)).norm() < 0.02 && x.segment<3>(7).norm() < 0.05) setup(mpc, x);
 }
 
 void BM_PampcRtiIteration(benchmark::State& state) {
   PampcRti mpc;
   StateVec x;
   setup(mpc, x);
-  const PampcModel plant(mpc.model().params());
-  int iterations = 0;
+  int qp_iterations = 0;
   for (auto _ : state) {
-    mpc.prepare();
     const PampcRti::Result r = mpc.feedback(x);
-    iterations += r.qp.iterations;
     benchmark::DoNotOptimize(r.u0.data());
+    mpc.prepare(mpc.predict(x, r.u0, kTick));
+    qp_iterations += mpc.last_qp().iterations;
     state.PauseTiming();
-    if (r.ok) x = plant.rk4(x, r.u0 * 1.0);  // keep the problem moving (0.1 s per step here)
-    if ((x.segment<3>(0) - hover_at({1, 1, 1}).segment<3>(0)).norm() < 0.02) setup(mpc, x);
+    advance(mpc, x, r);
     state.ResumeTiming();
   }
-  state.counters["qp_iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  state.counters["qp_iterations"] = benchmark::Counter(qp_iterations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_PampcRtiIteration)->Unit(benchmark::kMicrosecond);
 
@@ -52,16 +64,12 @@ void BM_PampcRtiFeedback(benchmark::State& state) {
   PampcRti mpc;
   StateVec x;
   setup(mpc, x);
-  const PampcModel plant(mpc.model().params());
   for (auto _ : state) {
-    state.PauseTiming();
-    mpc.prepare();
-    state.ResumeTiming();
     const PampcRti::Result r = mpc.feedback(x);
     benchmark::DoNotOptimize(r.u0.data());
     state.PauseTiming();
-    if (r.ok) x = plant.rk4(x, r.u0);
-    if ((x.segment<3>(0) - hover_at({1, 1, 1}).segment<3>(0)).norm() < 0.02) setup(mpc, x);
+    mpc.prepare(mpc.predict(x, r.u0, kTick));
+    advance(mpc, x, r);
     state.ResumeTiming();
   }
 }

@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "core/msg/camera.hpp"
+
 namespace swiftlet::control::pampc {
 
 namespace {
@@ -133,15 +135,9 @@ void seed(const StateVec& x, const InputVec& u, State<Ad>& xa, Input<Ad>& ua) {
 }  // namespace
 
 Eigen::Vector4d camera_forward_tilted_down(double tilt_rad) {
-  // Columns are x_C, y_C, z_C in B: optical axis forward rotated down by tilt, x_C = -y_B.
-  const double ct = std::cos(tilt_rad);
-  const double st = std::sin(tilt_rad);
-  Eigen::Matrix3d R_BC;
-  R_BC.col(0) = Eigen::Vector3d(0.0, -1.0, 0.0);
-  R_BC.col(1) = Eigen::Vector3d(-st, 0.0, -ct);
-  R_BC.col(2) = Eigen::Vector3d(ct, 0.0, -st);
-  const Eigen::Quaterniond q(R_BC);
-  return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  msg::CameraDescription cam;
+  cam.tilt_down_deg = tilt_rad * 180.0 / M_PI;
+  return cam.q_BC_wxyz();
 }
 
 PampcModel::PampcModel(const PampcModelParams& params) : params_(params) {
@@ -162,6 +158,10 @@ StateVec PampcModel::dynamics(const StateVec& x, const InputVec& u) const {
 
 StateVec PampcModel::rk4(const StateVec& x, const InputVec& u) const {
   return rk4_step<double>(x, u, params_.dt_s, params_.gravity_mps2);
+}
+
+StateVec PampcModel::rk4(const StateVec& x, const InputVec& u, double h) const {
+  return rk4_step<double>(x, u, h, params_.gravity_mps2);
 }
 
 void PampcModel::rk4(const StateVec& x, const InputVec& u, StateVec& x_next, MatrixXX& A,

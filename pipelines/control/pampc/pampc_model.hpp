@@ -33,7 +33,8 @@ struct PampcModelParams {
   int horizon_n = 20;
   double gravity_mps2 = 9.81;
   // Point of interest in W and camera extrinsics T_BC = [p_BC, q_BC] (B.4); pampc_420g camera
-  // forward-looking, tilted 45° down (B.5.1).
+  // forward-looking, tilted 45° down (B.5.1). The flight graph sets T_BC from the vehicle's
+  // camera (config/vehicles), so these are not config keys of their own.
   Eigen::Vector3d p_f_W = Eigen::Vector3d(3.0, 0.0, 0.0);
   Eigen::Vector3d p_BC_m = Eigen::Vector3d(0.05, 0.0, 0.0);
   Eigen::Vector4d q_BC = camera_forward_tilted_down(0.7853981633974483);
@@ -58,8 +59,6 @@ struct PampcModelParams {
     v.num("horizon_n", horizon_n, 1, 200, "number of shooting intervals N (t_h = N dt)");
     v.num("gravity_mps2", gravity_mps2, 0.0, 20.0, "gravity magnitude g (B.3), m/s^2");
     v.num("p_f_W", p_f_W, -1e4, 1e4, "point of interest in W (B.4), m");
-    v.num("p_BC_m", p_BC_m, -1.0, 1.0, "camera position in B (T_BC, B.4), m");
-    v.num("q_BC", q_BC, -1.0, 1.0, "camera orientation in B (w,x,y,z; C: z optical, x right, y down)");
     v.num("q_x", q_x, 0.0, 1e6, "state weights Q_x of B.10 [p(3), q(4), v(3)], SI^-2");
     v.num("q_x_terminal", q_x_terminal, 0.0, 1e6, "terminal state weights Q_x,N of B.10, SI^-2");
     v.num("q_p", q_p, 0.0, 1e6, "perception weights Q_p of B.10 [u, v, u_dot, v_dot], normalized image units^-2");
@@ -132,6 +131,7 @@ class PampcModel {
 
   StateVec dynamics(const StateVec& x, const InputVec& u) const;  // B.3, x_dot
   StateVec rk4(const StateVec& x, const InputVec& u) const;       // one step of dt_s
+  StateVec rk4(const StateVec& x, const InputVec& u, double h) const;  // one step of h
   // One RK4 step with its exact Jacobians A = dx+/dx, B = dx+/du.
   void rk4(const StateVec& x, const InputVec& u, StateVec& x_next, MatrixXX& A, MatrixXU& B) const;
 

@@ -18,7 +18,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "pipelines/control/pampc/ocp_qp.hpp"
@@ -205,6 +204,28 @@ struct BoxBlock {
   double max_dual() const { return std::max(z_lo.maxCoeff(), z_hi.maxCoeff()); }
 };
 
+// In-place Cholesky factor of a small fixed-size SPD matrix: reads the lower triangle of M, leaves
+// L (M = L L') there and zeros above. Hand-written because Eigen's LLT routes these sizes through
+// its blocked dynamic kernels (a third of the factorization time here); right-looking column
+// updates keep every access contiguous. False if M is not numerically positive definite.
+template <int n>
+bool cholesky_lower(Eigen::Matrix<double, n, n>& M) {
+  for (int j = 0; j < n; ++j) {
+    const double d = M(j, j);
+    if (!(d > 0.0)) return false;
+    const double ljj = std::sqrt(d);
+    M(j, j) = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < n; ++i) M(i, j) *= inv;
+    for (int c = j + 1; c < n; ++c) {
+      const double lcj = M(c, j);
+      for (int i = c; i < n; ++i) M(i, c) -= M(i, j) * lcj;
+    }
+    for (int i = 0; i < j; ++i) M(i, j) = 0.0;
+  }
+  return true;
+}
+
 }  // namespace detail
 
 template <int NX, int NU, int N>
@@ -232,6 +253,14 @@ class RiccatiIpm {
   // Last iterate (valid after any solve that passed input validation).
   const Solution& solution() const { return sol_; }
 
+  // Tangential predictor (the feedback phase of the MPC): the first-order change (du, dx) of the
+  // last solution when x0 moves by dx0, with the active set frozen as the barrier Hessian of the
+  // last factorization represents it (active bounds carry z/s >> 1 and stay put). For a QP whose
+  // active set does not change this is exact. One backward and one forward sweep, no
+  // factorization — unless the last solve converged without one, then it factorizes here once.
+  // False if there is no solved QP to expand around or the factorization fails.
+  bool sensitivity(const Qp& qp, const VecX& dx0, std::array<VecU, N>& du, std::array<VecX, N + 1>& dx);
+
  private:
   QpInfo run(const Qp& qp, const Solution* warm);
   bool valid_data(const Qp& qp) const;
@@ -248,6 +277,8 @@ class RiccatiIpm {
   RiccatiIpmParams params_;
   Solution sol_;
   int n_bounds_ = 0;
+  bool solved_ = false;      // the last run ended kSolved
+  bool factorized_ = false;  // Luu_/Lxu_/Lxx_ belong to the last run's QP
 
   std::array<detail::BoxBlock<NU>, N> box_u_;
   std::array<detail::BoxBlock<NX>, N + 1> box_x_;  // [0] open
@@ -266,9 +297,6 @@ class RiccatiIpm {
   std::array<MatXX, N + 1> Lxx_;  // Lxx_[N]: Cholesky factor of Q_N + Dx_N
   std::array<VecU, N> Du_;
   std::array<VecX, N + 1> Dx_;
-  Eigen::LLT<MatM> llt_;
-  Eigen::LLT<MatUU> llt_u_;
-  Eigen::LLT<MatXX> llt_x_;
 
   // Right-hand side of the reduced Newton system and its solution (direction + correction).
   std::array<VecU, N> gu_;
@@ -373,48 +401,55 @@ bool RiccatiIpm<NX, NU, N>::residuals(const Qp& qp, QpInfo& info, double& mu) {
 }
 
 // Backward square-root Riccati recursion on the Newton system with the barrier Hessian added
-// to Q_k, R_k. x_0 is fixed, so stage 0 needs only its input block.
+// to Q_k, R_k. x_0 is fixed, so stage 0 needs only its input block. Per stage: L' [B A] with L
+// the (lower) factor of P_{k+1}, so that [B A]' P [B A] = (L'[B A])' (L'[B A]); only the lower
+// triangle of the stage matrix is formed, as the Cholesky reads no more.
 template <int NX, int NU, int N>
 bool RiccatiIpm<NX, NU, N>::factorize(const Qp& qp) {
+  constexpr int NM = NU + NX;
   const double reg = params_.regularization;
   for (int k = 0; k < N; ++k) Du_[k] = box_u_[k].barrier_hessian();
   for (int k = 1; k <= N; ++k) Dx_[k] = box_x_[k].barrier_hessian();
   MatXX PN = qp.Q[N];
   PN.diagonal() += Dx_[N] + VecX::Constant(reg);
-  llt_x_.compute(PN);
-  if (llt_x_.info() != Eigen::Success) return false;
-  Lxx_[N] = llt_x_.matrixL();
+  if (!detail::cholesky_lower(PN)) return false;
+  Lxx_[N] = PN;
+  Eigen::Matrix<double, NX, NM> BA, LBA;
+  MatM M;
   for (int k = N - 1; k >= 0; --k) {
-    // L' [B A] with L the factor of P_{k+1}: then [B A]' P [B A] = (L'[B A])' (L'[B A]).
-    const MatXX LtT = Lxx_[k + 1].transpose();
-    const MatXU LB = LtT.lazyProduct(qp.B[k]);
+    const MatXX& L = Lxx_[k + 1];
+    const int cols = k == 0 ? NU : NM;  // stage 0: inputs only
+    BA.template leftCols<NU>() = qp.B[k];
+    if (k > 0) BA.template rightCols<NX>() = qp.A[k];
+    // LBA = L' BA, using that L' is upper triangular.
+    for (int c = 0; c < cols; ++c) {
+      for (int i = 0; i < NX; ++i) {
+        double acc = 0.0;
+        for (int j = i; j < NX; ++j) acc += L(j, i) * BA(j, c);
+        LBA(i, c) = acc;
+      }
+    }
     if (k == 0) {
       MatUU Ruu = qp.R[0];
-      Ruu.noalias() += LB.transpose().lazyProduct(LB);
+      Ruu.noalias() += LBA.template leftCols<NU>().transpose().lazyProduct(LBA.template leftCols<NU>());
       Ruu.diagonal() += Du_[0] + VecU::Constant(reg);
-      llt_u_.compute(Ruu);
-      if (llt_u_.info() != Eigen::Success) return false;
-      Luu_[0] = llt_u_.matrixL();
+      if (!detail::cholesky_lower(Ruu)) return false;
+      Luu_[0] = Ruu;
       break;
     }
-    Eigen::Matrix<double, NX, NU + NX> LBA;
-    LBA.template leftCols<NU>() = LB;
-    LBA.template rightCols<NX>().noalias() = LtT.lazyProduct(qp.A[k]);
-    MatM M;
     M.template topLeftCorner<NU, NU>() = qp.R[k];
-    M.template topRightCorner<NU, NX>() = qp.S[k];
     M.template bottomLeftCorner<NX, NU>() = qp.S[k].transpose();
     M.template bottomRightCorner<NX, NX>() = qp.Q[k];
-    M.noalias() += LBA.transpose().lazyProduct(LBA);
+    for (int j = 0; j < NM; ++j) {
+      for (int i = j; i < NM; ++i) M(i, j) += LBA.col(i).dot(LBA.col(j));
+    }
     M.diagonal().template head<NU>() += Du_[k];
     M.diagonal().template tail<NX>() += Dx_[k];
     M.diagonal().array() += reg;
-    llt_.compute(M);
-    if (llt_.info() != Eigen::Success) return false;
-    const MatM L = llt_.matrixL();
-    Luu_[k] = L.template topLeftCorner<NU, NU>();
-    Lxu_[k] = L.template bottomLeftCorner<NX, NU>();
-    Lxx_[k] = L.template bottomRightCorner<NX, NX>();
+    if (!detail::cholesky_lower(M)) return false;
+    Luu_[k] = M.template topLeftCorner<NU, NU>();
+    Lxu_[k] = M.template bottomLeftCorner<NX, NU>();
+    Lxx_[k] = M.template bottomRightCorner<NX, NX>();
   }
   return true;
 }
@@ -512,6 +547,28 @@ void RiccatiIpm<NX, NU, N>::solve_direction(const Qp& qp) {
 }
 
 template <int NX, int NU, int N>
+bool RiccatiIpm<NX, NU, N>::sensitivity(const Qp& qp, const VecX& dx0, std::array<VecU, N>& du,
+                                        std::array<VecX, N + 1>& dx) {
+  if (!solved_ || !dx0.allFinite()) return false;
+  if (!factorized_) {
+    if (!factorize(qp)) return false;
+    factorized_ = true;
+  }
+  // Moving x0 by dx0 changes only stage 0's residuals: the input gradient by S_0 dx0 and the
+  // dynamics defect by A_0 dx0; the Newton step for these residuals is the predictor.
+  for (int k = 0; k < N; ++k) {
+    gu_[k].setZero();
+    gb_[k].setZero();
+  }
+  for (int k = 1; k <= N; ++k) gx_[k].setZero();
+  gu_[0].noalias() = qp.S[0].lazyProduct(dx0);
+  gb_[0].noalias() = qp.A[0].lazyProduct(dx0);
+  solve_lq(qp, du, dx, clam_);
+  dx[0] = dx0;
+  return true;
+}
+
+template <int NX, int NU, int N>
 void RiccatiIpm<NX, NU, N>::publish_duals() {
   for (int k = 0; k < N; ++k) {
     sol_.z_u_lo[k] = box_u_[k].z_lo;
@@ -526,6 +583,8 @@ void RiccatiIpm<NX, NU, N>::publish_duals() {
 template <int NX, int NU, int N>
 QpInfo RiccatiIpm<NX, NU, N>::run(const Qp& qp, const Solution* warm) {
   QpInfo info;
+  solved_ = false;
+  factorized_ = false;
   if (!valid_data(qp) || (warm && !warm->x[N].allFinite())) {
     info.status = QpStatus::kInvalidInput;
     return info;
@@ -558,7 +617,8 @@ QpInfo RiccatiIpm<NX, NU, N>::run(const Qp& qp, const Solution* warm) {
       info.status = QpStatus::kMaxIterations;
       break;
     }
-    if (!factorize(qp)) {
+    factorized_ = factorize(qp);
+    if (!factorized_) {
       info.status = QpStatus::kNumericalFailure;
       break;
     }
@@ -604,6 +664,7 @@ QpInfo RiccatiIpm<NX, NU, N>::run(const Qp& qp, const Solution* warm) {
     }
   }
   publish_duals();
+  solved_ = info.solved();
   return info;
 }
 
