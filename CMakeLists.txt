@@ -23,6 +23,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Simbody REQUIRED)
 find_package(Threads REQUIRED)
+# Cameras: OpenCV for image I/O, PnP and the gap detector's edge/contour steps; the AprilTag
+# library (Debian libapriltag) for tag detection and the pad's tag texture.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+find_package(apriltag REQUIRED)
 
 # Folders are libraries; the dependency rule of DESIGN §2 is enforced by what each links:
 # pipelines -> core_msg only; drivers, sim -> core; tasks -> everything below it.

@@ -1,5 +1,5 @@
 # One library per domain so each builds and tests alone. Pipelines see core/msg only.
-foreach(domain control estimation planning mission)
+foreach(domain control estimation planning mission perception)
   file(GLOB_RECURSE SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/*.cpp)
   if(SRC)
     add_library(swiftlet_${domain} STATIC ${SRC})
@@ -11,7 +11,14 @@ foreach(domain control estimation planning mission)
 endforeach()
 add_library(swiftlet_pipelines INTERFACE)
 target_link_libraries(swiftlet_pipelines INTERFACE swiftlet_control swiftlet_estimation
-                      swiftlet_planning swiftlet_mission)
+                      swiftlet_planning swiftlet_mission swiftlet_perception)
+# Perception (tag and gap detection, PnP) runs on OpenCV and libapriltag.
+get_target_property(_perception_type swiftlet_perception TYPE)
+if(_perception_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(swiftlet_perception INTERFACE ${OpenCV_LIBS} apriltag::apriltag)
+else()
+  target_link_libraries(swiftlet_perception PUBLIC ${OpenCV_LIBS} apriltag::apriltag)
+endif()
 # Missions plan with motion primitives.
 get_target_property(_mission_type swiftlet_mission TYPE)
 if(_mission_type STREQUAL "INTERFACE_LIBRARY")

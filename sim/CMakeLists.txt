@@ -3,4 +3,4 @@ add_library(swiftlet_sim STATIC ${SIM_SOURCES} ${PROJECT_SOURCE_DIR}/core/msg/he
 set_target_properties(swiftlet_sim PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(swiftlet_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(swiftlet_sim PUBLIC swiftlet_core swiftlet_drivers
-                      PRIVATE SimTKsimbody SimTKmath SimTKcommon swiftlet_warnings)
+                      PRIVATE SimTKsimbody SimTKmath SimTKcommon apriltag::apriltag swiftlet_warnings)

@@ -9,6 +9,7 @@ PACKAGES=(
   libsimbody-dev zlib1g-dev libnlopt-cxx-dev
   nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopencv-dev libapriltag-dev
   coinor-libipopt-dev
 )
 
