@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: Apache-2.0
+// Landing-platform EKF (F.2.3): Jacobian of the model, convergence on line, circle and
+// figure-eight paths from noisy 20 Hz detections, prediction through a 2 s detection gap
+// (F.4.5), outlier and stale-measurement rejection.
+#include "pipelines/estimation/platform_ekf.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+namespace swiftlet::estimation {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+TEST(PlatformEkf, ModelJacobianMatchesFiniteDifferences) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    PlatformEkf::State x;
+    x << 5 * u(rng), 5 * u(rng), u(rng), 3 * u(rng), 4 * u(rng), trial % 5 == 0 ? 1e-9 : u(rng);
+    const double dt = 0.01 + 0.05 * std::abs(u(rng));
+    PlatformEkf::Cov F;
+    PlatformEkf::propagate(x, dt, &F);
+    for (int j = 0; j < PlatformEkf::kN; ++j) {
+      const double h = 1e-6;
+      PlatformEkf::State xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      const PlatformEkf::State col = (PlatformEkf::propagate(xp, dt) - PlatformEkf::propagate(xm, dt)) / (2 * h);
+      EXPECT_LT((col - F.col(j)).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << " column " << j;
+    }
+  }
+}
+
+struct Truth {
+  Eigen::Vector3d p;
+  Eigen::Vector3d v;
+};
+using Path = std::function<Truth(double)>;
+
+Truth line(double t) { return {Eigen::Vector3d(1.2 * t, 0.5 * 1.2 * t, 0.3), Eigen::Vector3d(1.2, 0.6, 0.0)}; }
+Truth circle(double t) {
+  const double r = 8.0, w = 2.5 / r;
+  return {Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 0.3),
+          Eigen::Vector3d(-r * w * std::sin(w * t), r * w * std::cos(w * t), 0.0)};
+}
+Truth figure8(double t) {  // Gerono lemniscate 40 x 20 m, 4 m/s peak
+  const double a = 20.0, w = 0.2;
+  return {Eigen::Vector3d(a * std::sin(w * t), a * std::sin(w * t) * std::cos(w * t), 0.3),
+          Eigen::Vector3d(a * w * std::cos(w * t), a * w * std::cos(2 * w * t), 0.0)};
+}
+
+struct RunResult {
+  double pos_err_end = 0, vel_err_end = 0, pred_err_after_gap = 0;
+  double gap_travel = 0;  // how far the platform moved during the gap (what holding would miss)
+};
+
+// 20 Hz detections with 5 cm noise for 20 s; a 2 s gap from 12 to 14 s where the filter only
+// predicts. Errors: at 12 s (converged), and the prediction at the end of the gap.
+RunResult run(const Path& path) {
+  PlatformEkf ekf;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 0.05);
+  RunResult out;
+  for (int64_t t = 0; t <= 20000 * kMs; t += 50 * kMs) {
+    const double ts = static_cast<double>(t) * 1e-9;
+    const bool gap = ts > 12.0 && ts < 14.0;
+    if (std::abs(ts - 14.0) < 1e-9) {
+      const PlatformPrediction p = ekf.predict(t);
+      out.pred_err_after_gap = (p.p_W - path(ts).p).norm();
+      out.gap_travel = (path(ts).p - path(12.0).p).norm();
+    }
+    if (gap) continue;
+    const Truth tr = path(ts);
+    ekf.update(tr.p + Eigen::Vector3d(n(rng), n(rng), n(rng)), t);
+    if (std::abs(ts - 12.0) < 1e-9) {
+      const PlatformPrediction p = ekf.predict(t);
+      out.pos_err_end = (p.p_W - tr.p).norm();
+      out.vel_err_end = (p.v_W - tr.v).norm();
+    }
+  }
+  return out;
+}
+
+TEST(PlatformEkf, ConvergesOnEachPathAndPredictsThroughATwoSecondGap) {
+  const RunResult l = run(line), c = run(circle), f = run(figure8);
+  EXPECT_LT(l.pos_err_end, 0.05);
+  EXPECT_LT(l.vel_err_end, 0.1);
+  EXPECT_LT(l.pred_err_after_gap, 0.1 * l.gap_travel);  // 0.16 m of 2.7 m measured
+  EXPECT_LT(c.pos_err_end, 0.08);
+  EXPECT_LT(c.vel_err_end, 0.2);
+  EXPECT_LT(c.pred_err_after_gap, 0.1 * c.gap_travel);  // the turn rate keeps it on the circle: 0.18 of 4.9 m
+  EXPECT_LT(f.pos_err_end, 0.1);
+  EXPECT_LT(f.vel_err_end, 0.4);
+  // Curvature and speed change during the gap, which no model without the path predicts:
+  // 3.1 m of 7.7 m measured, still well inside a down camera's footprint at 3 m height.
+  EXPECT_LT(f.pred_err_after_gap, 0.5 * f.gap_travel);
+  RecordProperty("gap_pred_err_line_m", std::to_string(l.pred_err_after_gap));
+  RecordProperty("gap_pred_err_circle_m", std::to_string(c.pred_err_after_gap));
+  RecordProperty("gap_pred_err_figure8_m", std::to_string(f.pred_err_after_gap));
+}
+
+TEST(PlatformEkf, WithoutTurnRateItIsTheConstantVelocityModelOfF2) {
+  PlatformEkfParams p;
+  p.sigma_omega_rw = 0.0;
+  p.init_sigma_omega_radps = 0.0;
+  PlatformEkf ekf(p);
+  for (int64_t t = 0; t <= 10000 * kMs; t += 50 * kMs) ekf.update(circle(static_cast<double>(t) * 1e-9).p, t);
+  EXPECT_EQ(ekf.state()(5), 0.0);
+}
+
+TEST(PlatformEkf, RejectsOutliersAndStaleDetections) {
+  PlatformEkf ekf;
+  int64_t t = 0;
+  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(static_cast<double>(t) * 1e-9).p, t);
+  ASSERT_TRUE(ekf.initialized());
+  EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + Eigen::Vector3d(3, 0, 0), t),
+            PlatformEkf::Update::Rejected);
+  EXPECT_EQ(ekf.rejected(), 1u);
+  EXPECT_EQ(ekf.update(line(1.0).p, 1000 * kMs), PlatformEkf::Update::Stale);
+  EXPECT_EQ(ekf.update(line(static_cast<double>(t + 50 * kMs) * 1e-9).p, t + 50 * kMs), PlatformEkf::Update::Accepted);
+}
+
+}  // namespace
+}  // namespace swiftlet::estimation
