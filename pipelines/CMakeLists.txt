@@ -19,12 +19,12 @@ if(_perception_type STREQUAL "INTERFACE_LIBRARY")
 else()
   target_link_libraries(swiftlet_perception PUBLIC ${OpenCV_LIBS} apriltag::apriltag)
 endif()
-# Missions plan with motion primitives.
+# Missions plan with motion primitives and estimate targets (the landing platform's EKF).
 get_target_property(_mission_type swiftlet_mission TYPE)
 if(_mission_type STREQUAL "INTERFACE_LIBRARY")
-  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning)
+  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning swiftlet_estimation)
 else()
-  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning)
+  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation)
 endif()
 # The gap traverse optimization (A.6) uses NLopt's SLSQP, as the thesis did.
 find_package(NLopt REQUIRED)

@@ -6,6 +6,8 @@
 #include <cstdint>
 
 #include "core/msg/mission_status.hpp"
+#include "core/msg/range_sample.hpp"
+#include "core/msg/target_detection.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 
@@ -21,6 +23,9 @@ class Mission {
   };
   virtual ~Mission() = default;
   virtual Output step(const msg::StateEstimate& x, int64_t t_ns) = 0;
+  // Sensor inputs some missions use (landing); the task forwards them before each step.
+  virtual void on_detection(const msg::TargetDetection& /*detection*/) {}
+  virtual void on_range(const msg::RangeSample& /*range*/) {}
 };
 
 }  // namespace swiftlet::mission

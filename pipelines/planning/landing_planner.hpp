@@ -19,7 +19,7 @@ namespace swiftlet::planning {
 
 struct LandingPlannerParams {
   int n_candidates = 20;
-  double horizon_s = 4.0;           // prediction horizon sampled by the candidates' durations
+  double horizon_s = 3.0;           // prediction horizon sampled by the candidates' durations
   double min_duration_s = 0.3;      // shortest candidate
   double ground_z_m = 0.0;          // world height of the ground
   double ground_margin_m = 0.2;     // candidates may not reach below ground + margin

@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "pipelines/mission/landing_mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/msg/reference_sampling.hpp"
+#include "pipelines/mission/reference_building.hpp"
+
+namespace swiftlet::mission {
+
+std::vector<Eigen::Vector3d> lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z,
+                                                 double spacing) {
+  std::vector<Eigen::Vector3d> wps;
+  const int rows = std::max(1, static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1);
+  for (int r = 0; r < rows; ++r) {
+    const double y = std::min(lo.y() + r * spacing, hi.y());
+    const bool forward = r % 2 == 0;
+    wps.emplace_back(forward ? lo.x() : hi.x(), y, z);
+    wps.emplace_back(forward ? hi.x() : lo.x(), y, z);
+  }
+  return wps;
+}
+
+LandingMission::LandingMission(const LandingMissionParams& params)
+    : params_(params), planner_(params.planner), ekf_(params.platform_ekf) {
+  // Exploration rows are fixed by the known area; the height is set at take-off.
+  waypoints_.reserve(64);
+}
+
+void LandingMission::enter(msg::MissionMode mode, int64_t t_ns) {
+  mode_ = mode;
+  mode_t0_ns_ = t_ns;
+  changed_ = true;
+}
+
+void LandingMission::on_detection(const msg::TargetDetection& d) {
+  const auto u = ekf_.update(d.p_W, d.header.stamp_ns);
+  if (u != estimation::PlatformEkf::Update::Rejected && u != estimation::PlatformEkf::Update::Stale) {
+    last_detection_ns_ = std::max(last_detection_ns_, d.header.stamp_ns);
+  }
+}
+
+// Rest-to-rest min-jerk to the next lawnmower waypoint (nearest first when (re)entering).
+void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
+  const Eigen::Vector3d& to = waypoints_[next_wp_];
+  // A rest-to-rest min-jerk segment peaks at 1.875x its mean speed.
+  const double T = std::max(1.5, (to - from).norm() / params_.explore_speed_mps);
+  ref_ = min_jerk_segment(from, to, T, yaw_, t_ns);
+  segment_end_ns_ = t_ns + static_cast<int64_t>(T * 1e9);
+  next_wp_ = (next_wp_ + 1) % waypoints_.size();
+}
+
+void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
+  if (!ekf_.initialized()) return;  // first detection only: keep the current reference
+  const msg::ReferenceState r = msg::sample(ref_, t_ns);
+  planning::AxisState3 from;
+  from.p = r.p_W;
+  from.v = r.v_W;
+  from.a = r.a_W;
+  const auto target = [&](double tau) {
+    const estimation::PlatformPrediction p = ekf_.predict(t_ns + static_cast<int64_t>(tau * 1e9));
+    planning::TargetState s;
+    s.p = p.p_W + Eigen::Vector3d(0.0, 0.0, params_.track_height_m);
+    s.v = p.v_W;
+    s.a = p.a_W;
+    return s;
+  };
+  const auto fresh = planner_.plan(from, target);
+  if (fresh && (!executing_ || planner_.should_replace(*executing_, *fresh))) {
+    executing_ = fresh;
+    ref_ = planning::to_segment(fresh->primitive, t_ns, yaw_, yaw_, true);
+    ++replans_;
+  }
+  // Above the pad, matched (F.2.6): time to land.
+  const estimation::PlatformPrediction now = ekf_.predict(t_ns);
+  const bool above = (x.p_WB.head<2>() - now.p_W.head<2>()).norm() < params_.land_xy_tol_m;
+  const bool matched = (x.v_WB.head<2>() - now.v_W.head<2>()).norm() < params_.land_vel_tol_mps;
+  if (above && matched) {
+    if (matched_since_ns_ < 0) matched_since_ns_ = t_ns;
+    if (static_cast<double>(t_ns - matched_since_ns_) * 1e-9 >= params_.land_hold_s) {
+      descent_z0_ = std::max(x.p_WB.z() - now.p_W.z(), 0.0);
+      enter(msg::MissionMode::Land, t_ns);
+    }
+  } else {
+    matched_since_ns_ = -1;
+  }
+}
+
+// The descent reference for the next second: the pad's predicted motion in x, y (quadratic:
+// position, velocity, acceleration now), the height above it falling at descent_speed_mps.
+void LandingMission::descend(int64_t t_ns) {
+  const estimation::PlatformPrediction p = ekf_.predict(t_ns);
+  const double t_land = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  const double h = descent_z0_ - params_.descent_speed_mps * t_land;
+  msg::ReferenceSegment seg;
+  seg.header.stamp_ns = t_ns;
+  seg.t0_ns = t_ns;
+  seg.duration_s = 1.0;
+  seg.coeffs.col(0) = p.p_W + Eigen::Vector3d(0.0, 0.0, h);
+  seg.coeffs.col(1) = p.v_W + Eigen::Vector3d(0.0, 0.0, -params_.descent_speed_mps);
+  seg.coeffs.col(2) = 0.5 * p.a_W;
+  seg.yaw0_rad = seg.yaw1_rad = yaw_;
+  seg.armed = true;
+  ref_ = seg;
+}
+
+LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+  changed_ = false;
+  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  const bool seen = last_detection_ns_ >= 0;
+  switch (mode_) {
+    case msg::MissionMode::Idle:
+      ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
+      if (!x.valid) {
+        first_valid_ns_ = -1;
+        break;
+      }
+      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
+      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+        yaw_ = yaw_of(x.q_WB);
+        const double z = x.p_WB.z() + params_.explore_height_m;
+        waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, z, params_.lawnmower_spacing_m);
+        const Eigen::Vector3d above = x.p_WB + Eigen::Vector3d(0, 0, params_.explore_height_m);
+        ref_ = min_jerk_segment(x.p_WB, above, params_.takeoff_time_s, yaw_, t_ns);
+        enter(msg::MissionMode::Takeoff, t_ns);
+      }
+      break;
+    case msg::MissionMode::Takeoff:
+      if (seen) {
+        enter(msg::MissionMode::Track, t_ns);
+      } else if (t_mode >= params_.takeoff_time_s) {
+        // Exploration starts at the waypoint nearest to where the climb ended.
+        const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
+        size_t best = 0;
+        for (size_t i = 1; i < waypoints_.size(); ++i) {
+          if ((waypoints_[i] - here).norm() < (waypoints_[best] - here).norm()) best = i;
+        }
+        next_wp_ = best;
+        next_waypoint(here, t_ns);
+        enter(msg::MissionMode::Explore, t_ns);
+      }
+      break;
+    case msg::MissionMode::Explore:
+      if (seen && static_cast<double>(t_ns - last_detection_ns_) * 1e-9 < params_.lost_s) {
+        executing_.reset();
+        enter(msg::MissionMode::Track, t_ns);
+        track(x, t_ns);
+      } else if (t_ns >= segment_end_ns_) {
+        next_waypoint(msg::sample(ref_, t_ns).p_W, t_ns);
+      }
+      break;
+    case msg::MissionMode::Track:
+      if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.lost_s) {
+        // Lost: stop where the reference is and explore again from the nearest row end.
+        const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
+        executing_.reset();
+        ekf_.reset();
+        last_detection_ns_ = -1;
+        matched_since_ns_ = -1;
+        size_t best = 0;
+        for (size_t i = 1; i < waypoints_.size(); ++i) {
+          if ((waypoints_[i] - here).norm() < (waypoints_[best] - here).norm()) best = i;
+        }
+        next_wp_ = best;
+        next_waypoint(here, t_ns);
+        enter(msg::MissionMode::Explore, t_ns);
+      } else {
+        track(x, t_ns);
+      }
+      break;
+    case msg::MissionMode::Land: {
+      if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.lost_s) {
+        // The pad has not been seen for too long to trust its prediction: climb back and track.
+        executing_.reset();
+        matched_since_ns_ = -1;
+        enter(msg::MissionMode::Track, t_ns);
+        track(x, t_ns);
+        break;
+      }
+      descend(t_ns);
+      const estimation::PlatformPrediction p = ekf_.predict(t_ns);
+      // The rangefinder decides (F.2.6); without a valid reading, the estimate above the pad.
+      const bool low = range_.valid ? range_.range_m < params_.touchdown_range_m
+                                    : x.p_WB.z() - p.p_W.z() < params_.touchdown_range_m;
+      if (low) {
+        ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
+        enter(msg::MissionMode::Landed, t_ns);
+      }
+      break;
+    }
+    default:
+      ref_.armed = false;
+      break;
+  }
+  Output out;
+  out.reference = ref_;
+  out.mode = mode_;
+  out.mode_changed = changed_;
+  out.done = mode_ == msg::MissionMode::Landed;
+  return out;
+}
+
+}  // namespace swiftlet::mission

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: Apache-2.0
+// The `landing` mission's state machine (App. F.2.6, Fig. F.6), run by the 50 Hz mission task:
+//   Idle → Takeoff (min-jerk climb to the exploration height)
+//        → Explore (lawnmower over the known area at that height, F.2.6 "Exploration"; ends at the
+//          first detection of the pad)
+//        → Track (platform EKF, F.2.3, from the detections; the candidate planner of F.2.4 towards
+//          the predicted platform state track_height_m above the pad at 50 Hz; back to Explore if
+//          the pad is not seen for lost_s)
+//        → Land (above the pad with matched velocity for land_hold_s: descend at a fixed speed
+//          while following the pad's predicted motion in x, y; back to Track if the pad has not
+//          been seen for lost_s)
+//        → Landed (motors off once the rangefinder reads below touchdown_range_m).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pipelines/estimation/platform_ekf.hpp"
+#include "pipelines/mission/mission.hpp"
+#include "pipelines/planning/landing_planner.hpp"
+
+namespace swiftlet::mission {
+
+struct LandingMissionParams {
+  double idle_s = 1.0;
+  double explore_height_m = 4.0;      // above the start point
+  double takeoff_time_s = 3.0;
+  Eigen::Vector3d area_lo_W = Eigen::Vector3d(-10.0, -10.0, 0.0);  // the known area (F.2.6), x-y
+  Eigen::Vector3d area_hi_W = Eigen::Vector3d(10.0, 10.0, 0.0);
+  double lawnmower_spacing_m = 5.0;   // distance between exploration rows
+  double explore_speed_mps = 2.5;     // mean speed between waypoints
+  double track_height_m = 1.5;        // above the pad while tracking
+  double land_xy_tol_m = 0.2;         // "above the platform" …
+  double land_vel_tol_mps = 0.3;      // … "and moving at the same velocity" …
+  double land_hold_s = 0.5;           // … for this long → Land
+  double descent_speed_mps = 0.5;
+  double touchdown_range_m = 0.1;     // motors off below this rangefinder reading
+  double lost_s = 3.0;                // no detection for this long while tracking → Explore
+  planning::LandingPlannerParams planner;
+  estimation::PlatformEkfParams platform_ekf;
+
+  template <class V> void visit(V& v) {
+    v.num("idle_s", idle_s, 0.0, 60.0, "time on the ground before take-off, s");
+    v.num("explore_height_m", explore_height_m, 0.5, 50.0, "exploration height above the start, m");
+    v.num("takeoff_time_s", takeoff_time_s, 0.5, 60.0, "take-off duration, s");
+    v.num("area_lo_W", area_lo_W, -1e4, 1e4, "known area, lower corner (x, y; z unused), m");
+    v.num("area_hi_W", area_hi_W, -1e4, 1e4, "known area, upper corner (x, y; z unused), m");
+    v.num("lawnmower_spacing_m", lawnmower_spacing_m, 0.5, 100.0, "distance between exploration rows, m");
+    v.num("explore_speed_mps", explore_speed_mps, 0.2, 20.0, "mean speed between exploration waypoints, m/s");
+    v.num("track_height_m", track_height_m, 0.2, 20.0, "height above the pad while tracking, m");
+    v.num("land_xy_tol_m", land_xy_tol_m, 0.01, 5.0, "horizontal distance to the pad that counts as above it, m");
+    v.num("land_vel_tol_mps", land_vel_tol_mps, 0.01, 5.0, "velocity difference that counts as matched, m/s");
+    v.num("land_hold_s", land_hold_s, 0.0, 10.0, "time above the pad, matched, before descending, s");
+    v.num("descent_speed_mps", descent_speed_mps, 0.05, 5.0, "vertical speed of the landing descent, m/s");
+    v.num("touchdown_range_m", touchdown_range_m, 0.01, 2.0, "rangefinder reading that stops the motors, m");
+    v.num("lost_s", lost_s, 0.1, 60.0, "time without a detection that ends tracking, s");
+    v.section("planner", planner);
+    v.section("platform_ekf", platform_ekf);
+  }
+};
+
+// Boustrophedon rows over [lo, hi] in x-y at height z, rows along x spaced `spacing` in y.
+std::vector<Eigen::Vector3d> lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z,
+                                                 double spacing);
+
+class LandingMission final : public Mission {
+ public:
+  explicit LandingMission(const LandingMissionParams& params);
+  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  void on_detection(const msg::TargetDetection& d) override;
+  void on_range(const msg::RangeSample& r) override { range_ = r; }
+
+  msg::MissionMode mode() const { return mode_; }
+  const estimation::PlatformEkf& platform() const { return ekf_; }
+  uint64_t replans() const { return replans_; }
+
+ private:
+  void enter(msg::MissionMode mode, int64_t t_ns);
+  void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
+  void track(const msg::StateEstimate& x, int64_t t_ns);
+  void descend(int64_t t_ns);
+
+  LandingMissionParams params_;
+  planning::LandingPlanner planner_;
+  estimation::PlatformEkf ekf_;
+  std::vector<Eigen::Vector3d> waypoints_;
+  size_t next_wp_ = 0;
+  msg::MissionMode mode_ = msg::MissionMode::Idle;
+  bool changed_ = false;
+  int64_t mode_t0_ns_ = 0;
+  int64_t first_valid_ns_ = -1;
+  int64_t last_detection_ns_ = -1;
+  int64_t matched_since_ns_ = -1;
+  int64_t segment_end_ns_ = 0;
+  double yaw_ = 0.0;
+  double descent_z0_ = 0.0;  // height above the pad when the descent began
+  std::optional<planning::LandingCandidate> executing_;
+  msg::RangeSample range_;
+  msg::ReferenceSegment ref_;
+  uint64_t replans_ = 0;
+};
+
+}  // namespace swiftlet::mission
