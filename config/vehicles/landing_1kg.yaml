@@ -1,0 +1,40 @@
+# Landing quadrotor of Appendix F (F.3.3): DJI F450 frame (450 mm motor-to-motor diagonal),
+# ~1 kg take-off weight, thrust/weight ≈ 1.85, downward-looking 752×480 global-shutter camera
+# (MatrixVision Bluefox class) and a downward TeraRanger-like rangefinder. Rigid X frame: the arm
+# model of E.12 with the arms at π/4 and √2·l + b = 0.225 m (half the diagonal).
+name: landing_1kg
+m_body_kg: 0.620          # centre plate, 3S battery, onboard computer, PX4, camera, rangefinder
+l_body_m: 0.14
+h_body_m: 0.07
+r_body_m: [0.0, 0.0, 0.0]
+m_arm_kg: 0.030           # F450 arm
+l_pivot_m: 0.04
+b_arm_m: 0.1684
+w_arm_m: 0.03
+h_arm_m: 0.02
+m_mot_kg: 0.055           # 2212-class 920 KV
+r_mot_m: 0.014
+h_mot_m: 0.025
+m_rot_kg: 0.010           # 10" propeller
+r_rot_m: 0.127
+h_rot_m: 0.006
+rotor_z_offset_m: 0.0
+theta_rad: [0.7853981633974483, 0.7853981633974483, 0.7853981633974483, 0.7853981633974483]
+spin: [1.0, -1.0, 1.0, -1.0]
+k_drag_m: 0.016
+alpha_s: 0.04
+f_min_N: 0.1
+f_max_N: 4.54             # 4 × 4.54 N = 1.85 × 1 kg × 9.81 m/s² (F.3.3)
+motor_tilt_rad: 0.0
+drag_linear_Nspm: [0.20, 0.20, 0.30]
+servo_rate_radps: 6.0
+servo_omega_n: 200.0
+camera:                   # looking down (F.2.2); image top = vehicle front
+  width_px: 752
+  height_px: 480
+  fx_px: 320.0            # ~99° × 74° field of view
+  fy_px: 320.0
+  cx_px: 376.0
+  cy_px: 240.0
+  p_BC_m: [0.0, 0.0, -0.05]
+  tilt_down_deg: 90.0
