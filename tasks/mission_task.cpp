@@ -7,6 +7,14 @@ namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
   estimate_in_.pop_latest(estimate_);
+  if (sensors_.detections != nullptr) {
+    msg::TargetDetection d;
+    while (sensors_.detections->pop(d)) mission_.on_detection(d);
+  }
+  if (sensors_.range != nullptr) {
+    msg::RangeSample r;
+    while (sensors_.range->pop(r)) mission_.on_range(r);
+  }
   const mission::Mission::Output o = mission_.step(estimate_, tick.now_ns);
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
