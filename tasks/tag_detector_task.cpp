@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/tag_detector_task.hpp"
+
+#include "core/clock.hpp"
+
+namespace swiftlet::tasks {
+
+void TagDetectorTask::step(const Tick& /*tick*/) {
+  estimate_in_.pop_latest(estimate_);
+  msg::CameraFrame frame;
+  if (!frames_.take_latest(frame)) return;
+  ++stats_.frames;
+  const int64_t t0 = monotonic_now_ns();
+  const perception::GrayImageView view{frame.width, frame.height, frame.stride, frames_.data(frame.slot)};
+  const perception::TagDetectResult r = detector_.detect(view, found_);
+  // The pad carries one large tag and possibly a small nested one (tag_pose.hpp): take the
+  // detection with the largest decision margin whose pose is consistent.
+  const perception::TagDetection* best = nullptr;
+  perception::TagPose best_pose;
+  for (int i = 0; i < r.count; ++i) {
+    const auto& d = found_[static_cast<size_t>(i)];
+    const perception::TagPose pose = perception::estimate_tag_pose(d, camera_, pose_);
+    if (!pose.ok) {
+      ++stats_.rejected;
+      continue;
+    }
+    if (best == nullptr || d.decision_margin > best->decision_margin) {
+      best = &d;
+      best_pose = pose;
+    }
+  }
+  frames_.release(frame.slot);
+  if (best != nullptr && estimate_.valid) {
+    const perception::TagInWorld w =
+        perception::tag_in_world(estimate_.p_WB, estimate_.q_WB, camera_.p_BC_m, camera_.R_BC(), best_pose);
+    msg::TargetDetection out;
+    out.header = frame.header;
+    out.header.seq = seq_++;
+    out.p_W = w.p_W;
+    out.distance_m = best_pose.p_C.norm();
+    out.reprojection_px = best_pose.reprojection_error_px;
+    out.id = best->id;
+    out_.push(out);
+    ++stats_.detections;
+  }
+  stats_.detect_ns.record(monotonic_now_ns() - t0);
+}
+
+}  // namespace swiftlet::tasks
