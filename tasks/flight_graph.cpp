@@ -43,6 +43,12 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
   if (cfg.mission == "gap") {
     mission_logic_ = std::make_unique<mission::GapMission>(cfg.gap_mission, cfg.gap);
+  } else if (cfg.mission == "pampc_circle") {
+    mission_logic_ = std::make_unique<mission::PampcCircleMission>(cfg.circle);
+  } else if (cfg.mission == "pampc_hover_to_hover") {
+    mission_logic_ = std::make_unique<mission::PampcHoverToHoverMission>(cfg.hover_to_hover);
+  } else if (cfg.mission == "pampc_darkness") {
+    mission_logic_ = std::make_unique<mission::PampcDarknessMission>(cfg.darkness);
   } else {
     mission_logic_ = std::make_unique<mission::HoverMission>(cfg.hover);
   }

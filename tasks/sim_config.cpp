@@ -2,13 +2,15 @@
 #include "tasks/sim_config.hpp"
 
 #include <algorithm>
+#include <numbers>
 
 #include "core/param_loader.hpp"
 
 namespace swiftlet::tasks {
 
 const std::vector<std::string>& known_missions() {
-  static const std::vector<std::string> kMissions{"hover", "gap"};
+  static const std::vector<std::string> kMissions{"hover", "gap", "pampc_circle", "pampc_hover_to_hover",
+                                                  "pampc_darkness"};
   return kMissions;
 }
 
@@ -23,6 +25,17 @@ void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::ve
     errors.push_back(origins.where("perception.mode") +
                      ": key 'perception.mode': 'camera' (gap detection from the fisheye camera) is not available yet; "
                      "use 'oracle'");
+  }
+  const double circle_m = 2.0 * std::numbers::pi * cfg.circle.radius_m * cfg.circle.laps;
+  if (circle_m < cfg.circle.speed_mps * cfg.circle.ramp_s) {
+    errors.push_back(origins.where("circle.ramp_s") + ": key 'circle.ramp_s': the speed ramps (" +
+                     std::to_string(cfg.circle.speed_mps * cfg.circle.ramp_s) + " m) exceed the laps' " +
+                     std::to_string(circle_m) + " m");
+  }
+  const auto& dk = cfg.darkness;
+  if (2.0 * dk.corner_m > std::min(dk.sides_m.x(), dk.sides_m.y())) {
+    errors.push_back(origins.where("darkness.corner_m") +
+                     ": key 'darkness.corner_m': turns must fit the sides (at most half the shorter side)");
   }
   if (cfg.plant.step_s != 1e-3) {
     errors.push_back(origins.where("plant.step_s") +

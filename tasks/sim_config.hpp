@@ -17,6 +17,9 @@
 #include "core/msg/gap_description.hpp"
 #include "pipelines/mission/gap_mission.hpp"
 #include "pipelines/mission/hover_mission.hpp"
+#include "pipelines/mission/pampc_circle_mission.hpp"
+#include "pipelines/mission/pampc_darkness_mission.hpp"
+#include "pipelines/mission/pampc_hover_to_hover_mission.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
@@ -57,6 +60,9 @@ struct SimConfig {
   control::RateControllerParams rate_controller;
   mission::HoverMissionParams hover;
   mission::GapMissionParams gap_mission;
+  mission::PampcCircleParams circle;
+  mission::PampcHoverToHoverParams hover_to_hover;
+  mission::PampcDarknessParams darkness;
   msg::GapDescription gap;
   PerceptionParams perception;
   msg::VehicleDescription vehicle;  // from the vehicle file
@@ -74,6 +80,9 @@ struct SimConfig {
     v.section("rate_controller", rate_controller);
     v.section("hover", hover);
     v.section("gap_mission", gap_mission);
+    v.section("circle", circle);
+    v.section("hover_to_hover", hover_to_hover);
+    v.section("darkness", darkness);
     v.section("gap", gap);
     v.section("perception", perception);
   }

@@ -5,6 +5,36 @@
 
 namespace swiftlet::tasks {
 
+namespace {
+
+bool is_pampc_mission(const std::string& m) { return m.rfind("pampc_", 0) == 0; }
+
+// What the VIO can track in the PAMPC missions' rooms (B.5.2): the features' centroid, or the two
+// light spots behind and beside the wall, and the textured take-off pad. Other missions: nothing,
+// and the pose sensor never degrades.
+sim::LandmarkWorld vio_world(const SimConfig& cfg) {
+  sim::LandmarkWorld w;
+  if (cfg.mission == "pampc_circle") {
+    w.add_landmark(cfg.circle.poi_W);
+  } else if (cfg.mission == "pampc_hover_to_hover") {
+    w.add_landmark(cfg.hover_to_hover.poi_W);
+  } else if (cfg.mission == "pampc_darkness") {
+    w.add_landmark(cfg.darkness.spot_a_W);
+    w.add_landmark(cfg.darkness.spot_b_W);
+    if (cfg.darkness.wall_height_m > 0.0) {
+      w.add_wall(sim::Wall{cfg.darkness.wall_from_W, cfg.darkness.wall_to_W, cfg.darkness.wall_height_m});
+    }
+  } else {
+    return w;
+  }
+  if (cfg.pose.takeoff_pad_ahead_m > 0.0) {
+    w.add_landmark(sim::takeoff_pad_W(cfg.plant.p0_W, cfg.plant.yaw0_rad, cfg.pose.takeoff_pad_ahead_m));
+  }
+  return w;
+}
+
+}  // namespace
+
 SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cfg_(cfg) {
   // Independent, reproducible noise streams per sensor, all derived from the one seed.
   const uint64_t imu_seed = seed * 0x9E3779B97F4A7C15ULL + 1;
@@ -21,6 +51,8 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   plant_ = std::make_unique<sim::QuadrotorPlant>(cfg_.vehicle, cfg_.plant);
   imu_model_ = std::make_unique<sim::ImuModel>(cfg_.imu, imu_seed);
   pose_sensor_ = std::make_unique<sim::PoseSensor>(cfg_.pose, pose_seed);
+  const sim::LandmarkWorld world = vio_world(cfg_);
+  if (world.n_landmarks > 0) pose_sensor_->set_world(world, cfg_.vehicle.camera);
   imu_source_ = std::make_unique<sim::SimImuSource>(plant_imu);
   pose_source_ = std::make_unique<sim::SimPoseSource>(plant_pose);
   motor_sink_ = std::make_unique<sim::SimMotorSink>(motor);
@@ -32,6 +64,21 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   if (cfg_.mission == "gap") {
     scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer}, cfg_.gap,
                                               cfg_.vehicle, s_to_ns(cfg_.duration_s), stop);
+  } else if (is_pampc_mission(cfg_.mission)) {
+    PampcScorerTask::Setup setup;
+    setup.camera = cfg_.vehicle.camera;
+    setup.world = world;
+    setup.min_depth_m = cfg_.pose.landmark_min_depth_m;
+    setup.nominal_speed_mps = cfg_.mission == "pampc_circle"     ? cfg_.circle.speed_mps
+                              : cfg_.mission == "pampc_darkness" ? cfg_.darkness.speed_mps
+                                                                 : -1.0;
+    // A step reference (hover_to_hover) starts as far from the vehicle as the jump is long.
+    if (cfg_.mission == "pampc_hover_to_hover") {
+      setup.max_deviation_m += (cfg_.hover_to_hover.p2_W - cfg_.hover_to_hover.p1_W).norm();
+    }
+    setup.time_limit_ns = s_to_ns(cfg_.duration_s);
+    scorer_ = std::make_unique<PampcScorerTask>(PampcScorerTask::Inputs{truth, ref_scorer, status_scorer}, setup,
+                                                pose_sensor_.get(), flight_->mpc(), stop);
   } else {
     scorer_ = std::make_unique<HoverScorerTask>(HoverScorerTask::Inputs{truth, ref_scorer, status_scorer},
                                                 s_to_ns(cfg_.duration_s), stop);

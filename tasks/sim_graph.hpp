@@ -19,6 +19,7 @@
 #include "tasks/flight_graph.hpp"
 #include "tasks/gap_scorer_task.hpp"
 #include "tasks/hover_scorer_task.hpp"
+#include "tasks/pampc_scorer_task.hpp"
 #include "tasks/recorder_task.hpp"
 #include "tasks/sim_config.hpp"
 
