@@ -49,6 +49,8 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
     mission_logic_ = std::make_unique<mission::PampcHoverToHoverMission>(cfg.hover_to_hover);
   } else if (cfg.mission == "pampc_darkness") {
     mission_logic_ = std::make_unique<mission::PampcDarknessMission>(cfg.darkness);
+  } else if (cfg.mission == "track") {
+    mission_logic_ = std::make_unique<mission::TrackMission>(cfg.track, cfg.track_trajectory);
   } else {
     mission_logic_ = std::make_unique<mission::HoverMission>(cfg.hover);
   }

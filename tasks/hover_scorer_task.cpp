@@ -14,6 +14,8 @@ nlohmann::ordered_json HoverScorerTask::metrics() const {
   return {{"pos_err_rms_m", score_.pos_err_rms()},
           {"pos_err_max_m", score_.max_err},
           {"hover_samples", score_.hover_samples},
+          {"scored_mode", msg::to_string(scored_mode_)},
+          {"speed_max_mps", score_.max_speed},
           {"landed", score_.landed},
           {"crashed", score_.crashed}};
 }
@@ -35,8 +37,9 @@ void HoverScorerTask::step(const Tick& tick) {
       score_.crashed = true;
       if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
     }
-    if (status_.mode == msg::MissionMode::Hover) {
+    if (status_.mode == scored_mode_) {
       const double err = (truth.p_WB - msg::sample(reference_, truth.header.stamp_ns).p_W).norm();
+      score_.max_speed = std::max(score_.max_speed, truth.v_WB.norm());
       ++score_.hover_samples;
       score_.sum_sq_err += err * err;
       score_.max_err = std::max(score_.max_err, err);

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Scores a `hover` run against ground truth (sim only), 100 Hz, lowest priority: position error
-// of the true vehicle against the mission's reference while in Hover, crash detection, and the
-// end of the run (Landed, crash or time limit) through the stop flag.
+// of the true vehicle against the mission's reference while in the scored mode (Hover; Track for
+// the `track` mission), crash detection, and the end of the run (done, crash or time limit)
+// through the stop flag.
 #pragma once
 #include <atomic>
 #include <cmath>
@@ -21,6 +22,7 @@ struct HoverScore {
   uint64_t hover_samples = 0;
   double sum_sq_err = 0.0;
   double max_err = 0.0;
+  double max_speed = 0.0;  // true speed while scored
   bool landed = false;
   bool crashed = false;
   std::string failure_reason;
@@ -35,8 +37,9 @@ class HoverScorerTask final : public ScorerTask {
     Channel<msg::ReferenceSegment>& reference;
     Channel<msg::MissionStatus>& status;
   };
-  HoverScorerTask(Inputs in, int64_t time_limit_ns, std::atomic<bool>& stop)
-      : in_(in), time_limit_ns_(time_limit_ns), stop_(stop) {}
+  HoverScorerTask(Inputs in, int64_t time_limit_ns, std::atomic<bool>& stop,
+                  msg::MissionMode scored_mode = msg::MissionMode::Hover)
+      : in_(in), time_limit_ns_(time_limit_ns), stop_(stop), scored_mode_(scored_mode) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   const HoverScore& score() const { return score_; }
@@ -49,6 +52,7 @@ class HoverScorerTask final : public ScorerTask {
   Inputs in_;
   int64_t time_limit_ns_;
   std::atomic<bool>& stop_;
+  msg::MissionMode scored_mode_;
   HoverScore score_;
   msg::ReferenceSegment reference_;
   msg::MissionStatus status_;

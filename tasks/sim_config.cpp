@@ -2,15 +2,17 @@
 #include "tasks/sim_config.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <numbers>
 
 #include "core/param_loader.hpp"
+#include "tasks/trajectory_file.hpp"
 
 namespace swiftlet::tasks {
 
 const std::vector<std::string>& known_missions() {
   static const std::vector<std::string> kMissions{"hover", "gap", "pampc_circle", "pampc_hover_to_hover",
-                                                  "pampc_darkness"};
+                                                  "pampc_darkness", "track"};
   return kMissions;
 }
 
@@ -51,6 +53,31 @@ void check_vehicle(const msg::VehicleDescription& v, const ParamOrigins& origins
   }
 }
 
+// Data files a mission reads at start-up: the `track` mission's trajectory. A relative track.file
+// is resolved against base_dir and stored absolute, so a recording's /config finds it again.
+void load_mission_files(SimConfig& cfg, const std::string& base_dir, const ParamOrigins& origins,
+                        std::vector<std::string>& errors) {
+  if (cfg.mission != "track") return;
+  if (cfg.track.file.empty()) {
+    errors.push_back(origins.where("track.file") + ": key 'track.file': the track mission needs a trajectory file");
+    return;
+  }
+  std::filesystem::path path(cfg.track.file);
+  if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+  cfg.track.file = std::filesystem::absolute(path).lexically_normal().string();
+  std::string err;
+  if (!load_tum_trajectory(cfg.track.file, cfg.track_trajectory, err)) {
+    errors.push_back(origins.where("track.file") + ": key 'track.file': " + err);
+    return;
+  }
+  if (!mission::track_window_fits(cfg.track, cfg.track_trajectory)) {
+    errors.push_back(origins.where("track.track_s") + ": key 'track.track_s': start_s + track_s + window_s (" +
+                     std::to_string(cfg.track.start_s + cfg.track.track_s + cfg.track.window_s) +
+                     " s) runs past the trajectory's " +
+                     std::to_string(cfg.track_trajectory.t_end() - cfg.track_trajectory.t_begin()) + " s");
+  }
+}
+
 }  // namespace
 
 nlohmann::json sim_config_to_json(const SimConfig& cfg) {
@@ -86,6 +113,7 @@ bool sim_config_from_json(const nlohmann::json& j, const std::string& origin, co
   }
   check_sim_config(out, origins, errors);
   check_vehicle(out.vehicle, origins, errors);
+  load_mission_files(out, ".", origins, errors);
   return errors.empty();
 }
 
@@ -118,6 +146,7 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
   }
   read_params(root, origins, out, errors);
   check_sim_config(out, origins, errors);
+  load_mission_files(out, config_dir + "/missions", origins, errors);
 
   const std::string vehicle_path = config_dir + "/vehicles/" + out.vehicle_file + ".yaml";
   YAML::Node vroot;

@@ -17,6 +17,8 @@
 #include "core/msg/gap_description.hpp"
 #include "pipelines/mission/gap_mission.hpp"
 #include "pipelines/mission/hover_mission.hpp"
+#include "pipelines/mission/sampled_trajectory.hpp"
+#include "pipelines/mission/track_mission.hpp"
 #include "pipelines/mission/pampc_circle_mission.hpp"
 #include "pipelines/mission/pampc_darkness_mission.hpp"
 #include "pipelines/mission/pampc_hover_to_hover_mission.hpp"
@@ -63,9 +65,11 @@ struct SimConfig {
   mission::PampcCircleParams circle;
   mission::PampcHoverToHoverParams hover_to_hover;
   mission::PampcDarknessParams darkness;
+  mission::TrackMissionParams track;
   msg::GapDescription gap;
   PerceptionParams perception;
   msg::VehicleDescription vehicle;  // from the vehicle file
+  mission::SampledTrajectory track_trajectory;  // read from track.file (mission `track`)
 
   template <class V> void visit(V& v) {
     v.text("vehicle_file", vehicle_file, "vehicle description in config/vehicles/, without .yaml");
@@ -83,6 +87,7 @@ struct SimConfig {
     v.section("circle", circle);
     v.section("hover_to_hover", hover_to_hover);
     v.section("darkness", darkness);
+    v.section("track", track);
     v.section("gap", gap);
     v.section("perception", perception);
   }

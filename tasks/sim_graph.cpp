@@ -80,8 +80,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
     scorer_ = std::make_unique<PampcScorerTask>(PampcScorerTask::Inputs{truth, ref_scorer, status_scorer}, setup,
                                                 pose_sensor_.get(), flight_->mpc(), stop);
   } else {
-    scorer_ = std::make_unique<HoverScorerTask>(HoverScorerTask::Inputs{truth, ref_scorer, status_scorer},
-                                                s_to_ns(cfg_.duration_s), stop);
+    scorer_ = std::make_unique<HoverScorerTask>(
+        HoverScorerTask::Inputs{truth, ref_scorer, status_scorer}, s_to_ns(cfg_.duration_s), stop,
+        cfg_.mission == "track" ? msg::MissionMode::Track : msg::MissionMode::Hover);
   }
   if (recorder != nullptr) {
     plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/truth", 256));

@@ -1,0 +1,22 @@
+# `swiftlet sim track`: fly a recorded trajectory as the reference — by default the human-piloted
+# UZH-FPV flight (indoor_forward_5, up to 4.7 m/s; shared/data/trajectory_uzhfpv), tracked by
+# the MPC with the perception cost off (issue 04: position RMS <= 0.15 m). The trajectory is
+# translated so its start sits take-off height above the start point; its heading is kept.
+vehicle_file: pampc_420g
+duration_s: 40.0
+controller:
+  type: pampc
+mpc:
+  perception_weight: 0.0
+track:
+  file: ../../../shared/data/trajectory_uzhfpv/indoor_forward_5_snapdragon_with_gt.txt
+  start_s: 1.0
+  track_s: 16.0
+imu:
+  sigma_acc_noise: 0.02
+  sigma_gyro_noise: 0.002
+pose_sensor:
+  rate_hz: 30.0
+  latency_s: 0.020
+  sigma_p_m: 0.01
+  sigma_q_rad: 0.01
