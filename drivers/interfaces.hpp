@@ -6,6 +6,7 @@
 #include "core/msg/commands.hpp"
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/pose_measurement.hpp"
+#include "core/msg/range_sample.hpp"
 
 namespace swiftlet::drivers {
 
@@ -19,6 +20,12 @@ class PoseSource {
  public:
   virtual ~PoseSource() = default;
   virtual bool read(msg::PoseMeasurement& out) = 0;
+};
+
+class RangeSource {
+ public:
+  virtual ~RangeSource() = default;
+  virtual bool read(msg::RangeSample& out) = 0;
 };
 
 class MotorSink {

@@ -16,8 +16,7 @@ struct PlatformParams {
   Eigen::Vector3d start_W = Eigen::Vector3d(4.0, 0.0, 0.0);  // ground point under the pad centre at t = 0
   double heading_deg = 90.0;        // initial direction of travel
   double radius_m = 6.0;            // circle, and each lobe of the figure-eight
-  double pad_height_m = 0.4;        // pad surface above the ground
-  double pad_size_m = 1.5;          // square pad side (F.3.4)
+  double pad_height_m = 0.4;        // pad surface above the ground (its size: the `pad` section)
 
   template <class V> void visit(V& v) {
     v.choice("path", path, {{"line", Path::Line}, {"circle", Path::Circle}, {"figure8", Path::Figure8}},
@@ -27,7 +26,6 @@ struct PlatformParams {
     v.num("heading_deg", heading_deg, -360.0, 360.0, "initial direction of travel from world x, deg");
     v.num("radius_m", radius_m, 0.5, 1e3, "circle radius and figure-eight lobe radius, m");
     v.num("pad_height_m", pad_height_m, 0.0, 5.0, "pad surface height above the ground, m");
-    v.num("pad_size_m", pad_size_m, 0.1, 10.0, "side of the square pad, m");
   }
 };
 

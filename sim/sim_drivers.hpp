@@ -29,6 +29,7 @@ class ChannelSink final : public Interface {
 
 using SimImuSource = ChannelSource<msg::ImuSample, drivers::ImuSource>;
 using SimPoseSource = ChannelSource<msg::PoseMeasurement, drivers::PoseSource>;
+using SimRangeSource = ChannelSource<msg::RangeSample, drivers::RangeSource>;
 using SimMotorSink = ChannelSink<msg::MotorCommand, drivers::MotorSink>;
 using SimServoSink = ChannelSink<msg::ArmCommand, drivers::ServoSink>;
 

@@ -28,6 +28,7 @@ void SimVehicleTask::step(const Tick& tick) {
   truth.omega_B = s.omega_B;
   truth.valid = true;
   ch_.truth_out.push(truth);
+  if (ch_.truth_sensors_out != nullptr) ch_.truth_sensors_out->push(truth);
   if (rec_truth_ != nullptr) rec_truth_->push(tick.now_ns, truth);
 }
 

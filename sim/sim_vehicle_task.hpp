@@ -25,6 +25,7 @@ class SimVehicleTask final : public Task {
     Channel<msg::ImuSample>& imu_out;
     Channel<msg::PoseMeasurement>& pose_out;
     Channel<msg::StateEstimate>& truth_out;
+    Channel<msg::StateEstimate>* truth_sensors_out = nullptr;  // extra truth for world sensors (camera)
   };
   SimVehicleTask(QuadrotorPlant& plant, ImuModel& imu, PoseSensor& pose, Channels ch)
       : plant_(plant), imu_(imu), pose_(pose), ch_(ch) {}

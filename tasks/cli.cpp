@@ -3,10 +3,12 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
 #include "core/logging.hpp"
+#include "pipelines/perception/tag_detector.hpp"
 #include "tasks/commands.hpp"
 
 #ifndef SWIFTLET_CONFIG_DIR
@@ -64,6 +66,31 @@ int swiftlet_main(int argc, char** argv) {
   CLI::App* report_cmd = app.add_subcommand("report", "plot a run: DIR/report/*.png");
   report_cmd->add_option("dir", report_dir, "output directory of a 'swiftlet sim' run")->required();
 
+  DetectTagArgs detect_tag;
+  const perception::TagDetectorParams tag_defaults;
+  std::ostringstream decimate_default;
+  decimate_default << tag_defaults.decimate;
+  std::string families;
+  for (const auto& [name, family] : perception::kTagFamilies) families += (families.empty() ? "" : "|") + std::string(name);
+  CLI::App* detect_cmd = app.add_subcommand("detect", "run a flight detector on image files");
+  detect_cmd->require_subcommand(1);
+  CLI::App* detect_tag_cmd = detect_cmd->add_subcommand("tag", "AprilTag detection (flight defaults)");
+  detect_tag_cmd->add_option("images", detect_tag.images, "image files (any format OpenCV reads; read as grayscale)")
+      ->required();
+  detect_tag_cmd->add_option("--family", detect_tag.family,
+                              families + " (default " + perception::tag_family_name(tag_defaults.family) + ")");
+  detect_tag_cmd->add_option("--decimate", detect_tag.decimate,
+                              "find quads on the image decimated by D: 1.5 or an integer (default " +
+                                  decimate_default.str() + ")");
+  detect_tag_cmd->add_option("--refine-edges", detect_tag.refine_edges,
+                              std::string("snap quad edges to gradients: 0|1 (default ") +
+                                  (tag_defaults.refine_edges ? "1" : "0") + ")")
+      ->check(CLI::IsMember({"0", "1"}));
+  detect_tag_cmd->add_option("--max-hamming", detect_tag.max_hamming,
+                              "bit errors corrected when decoding: 0..2 (default " +
+                                  std::to_string(tag_defaults.max_hamming) + ")");
+  detect_tag_cmd->add_flag("--json", detect_tag.json, "one JSON object per image and line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -80,6 +107,7 @@ int swiftlet_main(int argc, char** argv) {
     if (sim_cmd->parsed()) rc = run_sim(sim);
     if (replay_cmd->parsed()) rc = run_replay(replay_log, replay_out, replay_sets);
     if (report_cmd->parsed()) rc = run_report(report_dir);
+    if (detect_tag_cmd->parsed()) rc = run_detect_tag(detect_tag);
   } catch (const std::exception& e) {
     // Start-up failures (a model that cannot be built from valid-looking parameters) end here.
     std::cerr << "swiftlet: error: " << e.what() << "\n";

@@ -28,6 +28,14 @@ int run_sim(const SimArgs& args);
 int run_replay(const std::string& log_path, const std::string& out_dir, const std::vector<std::string>& sets);
 int run_report(const std::string& dir);
 
+// `swiftlet detect tag`: options left empty keep the flight defaults (TagDetectorParams).
+struct DetectTagArgs {
+  std::vector<std::string> images;
+  std::string family, decimate, refine_edges, max_hamming;
+  bool json = false;
+};
+int run_detect_tag(const DetectTagArgs& args);
+
 // Prints "swiftlet: error: MESSAGE" and returns kExitBadInput.
 int bad_input(const std::string& message);
 // Where config/ and tools/ live (env SWIFTLET_CONFIG_DIR / SWIFTLET_TOOLS_DIR override the

@@ -14,18 +14,28 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   auto& est_mission = channels_.make<msg::StateEstimate>("ekf->mission", 8);
   auto& cmd_rate = channels_.make<msg::RateThrustCommand>("controller->rate_loop", 8);
   auto& ref_ctrl = channels_.make<msg::ReferenceSegment>("mission->controller", 8);
+  const bool landing = cfg.mission == "landing";
+  if (landing && (b.frames == nullptr || b.range == nullptr)) {
+    throw std::runtime_error("landing: needs the down camera's frames and a rangefinder");
+  }
+  Channel<msg::StateEstimate>* est_tag = landing ? &channels_.make<msg::StateEstimate>("ekf->tag_detector", 8) : nullptr;
+  Channel<msg::TargetDetection>* det_mission =
+      landing ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
+  Channel<msg::RangeSample>* range_mission = landing ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
 
   if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
     throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
   }
   ekf_.init(cfg.ekf);
 
-  sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, SensorIoTask::Outputs{{&imu_ekf, &imu_rate}, {&pose_ekf}});
+  SensorIoTask::Outputs io_out{{&imu_ekf, &imu_rate}, {&pose_ekf}, {}};
+  if (range_mission != nullptr) io_out.range.push_back(range_mission);
+  sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, std::move(io_out), landing ? b.range : nullptr);
   rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate},
                                               b.motors, imu_to_motor_ns);
-  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf},
-                                        std::vector<Channel<msg::StateEstimate>*>{&est_ctrl, &est_rate, &est_mission},
-                                        imu_to_estimate_ns);
+  std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
+  if (est_tag != nullptr) est_out.push_back(est_tag);
+  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf}, std::move(est_out), imu_to_estimate_ns);
   if (cfg.controller.type == ControllerChoice::Type::Pampc) {
     pampc_ = std::make_unique<control::pampc::PampcRti>();
     control::pampc::PampcRtiParams mpc = cfg.mpc;
@@ -51,10 +61,22 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
     mission_logic_ = std::make_unique<mission::PampcDarknessMission>(cfg.darkness);
   } else if (cfg.mission == "track") {
     mission_logic_ = std::make_unique<mission::TrackMission>(cfg.track, cfg.track_trajectory);
+  } else if (landing) {
+    mission_logic_ = std::make_unique<mission::LandingMission>(cfg.landing);
   } else {
     mission_logic_ = std::make_unique<mission::HoverMission>(cfg.hover);
   }
-  mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out);
+  if (landing) {
+    mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
+                                             MissionTask::SensorInputs{det_mission, range_mission});
+    tag_detector_ = std::make_unique<perception::TagDetector>(cfg.tag_detector);
+    std::vector<Channel<msg::TargetDetection>*> det_out{det_mission};
+    if (b.detection_observer != nullptr) det_out.push_back(b.detection_observer);
+    tag_task_ = std::make_unique<TagDetectorTask>(*tag_detector_, cfg.tag_pose, cfg.vehicle.camera, *b.frames, *est_tag,
+                                                  std::move(det_out));
+  } else {
+    mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out);
+  }
 
   if (recorder != nullptr) {
     // Capacities cover a 20 ms recorder period at the producers' rates with margin.
@@ -79,6 +101,7 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   if (controller_) runtime.add(*controller_);
   if (mpc_) runtime.add(*mpc_);
   runtime.add(*mission_);
+  if (tag_task_) runtime.add(*tag_task_);
 }
 
 std::vector<const ChannelBase*> FlightGraph::channels() const { return channels_.list(); }

@@ -26,6 +26,7 @@
 #include "tasks/rate_loop_task.hpp"
 #include "tasks/sensor_io_task.hpp"
 #include "tasks/sim_config.hpp"
+#include "tasks/tag_detector_task.hpp"
 
 namespace swiftlet::tasks {
 
@@ -38,6 +39,10 @@ class FlightGraph {
     // Optional observers of the mission (e.g. the sim's scorer); nullptr = none.
     Channel<msg::ReferenceSegment>* reference_observer = nullptr;
     Channel<msg::MissionStatus>* status_observer = nullptr;
+    // Landing: the down camera's frames, the rangefinder, and an observer of the detections.
+    FramePool* frames = nullptr;
+    drivers::RangeSource* range = nullptr;
+    Channel<msg::TargetDetection>* detection_observer = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const SimConfig& cfg, Bindings bindings, Recorder* recorder);
@@ -50,6 +55,7 @@ class FlightGraph {
   Histogram imu_to_estimate_ns;    // … → estimate published by the EKF
   Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
   const MpcTask* mpc() const { return mpc_.get(); }
+  const TagDetectorTask* tag_detector() const { return tag_task_.get(); }
 
  private:
   ChannelSet channels_;
@@ -63,6 +69,8 @@ class FlightGraph {
   std::unique_ptr<control::pampc::PampcRti> pampc_;
   std::unique_ptr<MpcTask> mpc_;
   std::unique_ptr<MissionTask> mission_;
+  std::unique_ptr<perception::TagDetector> tag_detector_;
+  std::unique_ptr<TagDetectorTask> tag_task_;
 };
 
 }  // namespace swiftlet::tasks

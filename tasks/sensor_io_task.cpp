@@ -22,6 +22,12 @@ void SensorIoTask::step(const Tick& tick) {
     for (auto* ch : out_.pose) ch->push(pose);
     if (rec_pose_ != nullptr) rec_pose_->push(tick.now_ns, pose);
   }
+  if (range_ != nullptr) {
+    msg::RangeSample r;
+    while (range_->read(r)) {
+      for (auto* ch : out_.range) ch->push(r);
+    }
+  }
 }
 
 }  // namespace swiftlet::tasks

@@ -18,8 +18,10 @@ class SensorIoTask final : public Task {
   struct Outputs {
     std::vector<Channel<msg::ImuSample>*> imu;
     std::vector<Channel<msg::PoseMeasurement>*> pose;
+    std::vector<Channel<msg::RangeSample>*> range;  // only with a RangeSource
   };
-  SensorIoTask(drivers::ImuSource& imu, drivers::PoseSource& pose, Outputs out) : imu_(imu), pose_(pose), out_(std::move(out)) {}
+  SensorIoTask(drivers::ImuSource& imu, drivers::PoseSource& pose, Outputs out, drivers::RangeSource* range = nullptr)
+      : imu_(imu), pose_(pose), range_(range), out_(std::move(out)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::ImuSample>* imu, Recorder::Topic<msg::PoseMeasurement>* pose) {
@@ -31,6 +33,7 @@ class SensorIoTask final : public Task {
   TaskSpec spec_{"sensor_io", Periodic{kNsPerMs, 0}, 95, -1, 0};
   drivers::ImuSource& imu_;
   drivers::PoseSource& pose_;
+  drivers::RangeSource* range_;
   Outputs out_;
   uint64_t next_trace_id_ = 1;
   const uint16_t stage_imu_ = trace_name("imu_sample");

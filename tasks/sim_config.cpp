@@ -12,7 +12,7 @@ namespace swiftlet::tasks {
 
 const std::vector<std::string>& known_missions() {
   static const std::vector<std::string> kMissions{"hover", "gap", "pampc_circle", "pampc_hover_to_hover",
-                                                  "pampc_darkness", "track"};
+                                                  "pampc_darkness", "track", "landing"};
   return kMissions;
 }
 

@@ -25,6 +25,14 @@
 #include "sim/imu_model.hpp"
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
+#include "sim/platform_path.hpp"
+#include "sim/rangefinder.hpp"
+#include "sim/render/camera_renderer.hpp"
+#include "sim/render/surfaces.hpp"
+#include "sim/render/tag_texture.hpp"
+#include "pipelines/mission/landing_mission.hpp"
+#include "pipelines/perception/tag_detector.hpp"
+#include "pipelines/perception/tag_pose.hpp"
 
 namespace swiftlet::tasks {
 
@@ -48,6 +56,16 @@ struct ControllerChoice {
   }
 };
 
+// The simulated landing world beyond the platform itself (mission `landing`).
+struct LandingSimParams {
+  double camera_rate_hz = 20.0;  // down-camera frames (F.2.2: detection at 20 Hz)
+  double touchdown_tol_m = 0.25; // success: touch-down this close to the pad centre (issue 05)
+  template <class V> void visit(V& v) {
+    v.num("camera_rate_hz", camera_rate_hz, 1.0, 200.0, "down-camera frame rate, Hz");
+    v.num("touchdown_tol_m", touchdown_tol_m, 0.01, 5.0, "touch-down distance from the pad centre that succeeds, m");
+  }
+};
+
 struct SimConfig {
   std::string mission;          // from the command line
   std::string vehicle_file = "foldable_580g";
@@ -66,6 +84,15 @@ struct SimConfig {
   mission::PampcHoverToHoverParams hover_to_hover;
   mission::PampcDarknessParams darkness;
   mission::TrackMissionParams track;
+  mission::LandingMissionParams landing;
+  perception::TagDetectorParams tag_detector;
+  perception::TagPoseParams tag_pose;  // landing: filled from the sim's pad (its tag sizes and ids)
+  sim::PlatformParams platform;
+  sim::LandingPadParams pad;
+  sim::GroundParams ground;
+  sim::RangefinderParams rangefinder;
+  sim::RenderParams render;
+  LandingSimParams landing_sim;
   msg::GapDescription gap;
   PerceptionParams perception;
   msg::VehicleDescription vehicle;  // from the vehicle file
@@ -88,6 +115,14 @@ struct SimConfig {
     v.section("hover_to_hover", hover_to_hover);
     v.section("darkness", darkness);
     v.section("track", track);
+    v.section("landing", landing);
+    v.section("tag_detector", tag_detector);
+    v.section("platform", platform);
+    v.section("pad", pad);
+    v.section("ground", ground);
+    v.section("rangefinder", rangefinder);
+    v.section("render", render);
+    v.section("landing_sim", landing_sim);
     v.section("gap", gap);
     v.section("perception", perception);
   }

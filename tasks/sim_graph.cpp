@@ -57,11 +57,43 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   pose_source_ = std::make_unique<sim::SimPoseSource>(plant_pose);
   motor_sink_ = std::make_unique<sim::SimMotorSink>(motor);
 
+  const bool landing = cfg_.mission == "landing";
+  Channel<msg::StateEstimate>* truth_sensors =
+      landing ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
   plant_task_ = std::make_unique<sim::SimVehicleTask>(
-      *plant_, *imu_model_, *pose_sensor_, sim::SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth});
-  flight_ = std::make_unique<FlightGraph>(
-      cfg_, FlightGraph::Bindings{*imu_source_, *pose_source_, *motor_sink_, &ref_scorer, &status_scorer}, recorder);
-  if (cfg_.mission == "gap") {
+      *plant_, *imu_model_, *pose_sensor_,
+      sim::SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
+  FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_, &ref_scorer, &status_scorer};
+  Channel<msg::TargetDetection>* det_scorer = nullptr;
+  if (landing) {
+    // The pad's tags define what the onboard tag pose expects (onboard: configure tag_pose for
+    // the printed pad); the world: textured ground and the pad on its vehicle.
+    scene_ = std::make_unique<sim::Scene>();
+    sim::add_ground(*scene_, cfg_.ground);
+    const sim::LandingPad pad = sim::add_landing_pad(*scene_, cfg_.pad);
+    cfg_.tag_pose.tag_size_m = pad.outer.size_m;
+    cfg_.tag_pose.nested_tag_id = pad.inner.id;
+    cfg_.tag_pose.nested_tag_size_m = pad.inner.size_m > 0.0 ? pad.inner.size_m : cfg_.tag_pose.nested_tag_size_m;
+    platform_ = std::make_unique<sim::PlatformPath>(cfg_.platform);
+    camera_ = std::make_unique<sim::CameraRenderer>(cfg_.vehicle.camera, cfg_.render, seed * 0x9E3779B97F4A7C15ULL + 3);
+    rangefinder_ = std::make_unique<sim::Rangefinder>(cfg_.rangefinder, seed * 0x9E3779B97F4A7C15ULL + 4);
+    frames_ = std::make_unique<FramePool>(cfg_.vehicle.camera.width_px, cfg_.vehicle.camera.height_px);
+    auto& range = channels_.make<msg::RangeSample>("sim_sensors->sensor_io.range", 32);
+    range_source_ = std::make_unique<sim::SimRangeSource>(range);
+    landing_sensors_ = std::make_unique<sim::SimLandingSensorsTask>(
+        sim::SimLandingSensorsTask::World{*scene_, pad.plane, cfg_.pad.size_m, *platform_, *camera_, *rangefinder_},
+        sim::SimLandingSensorsTask::Channels{*truth_sensors, *frames_, range}, cfg_.landing_sim.camera_rate_hz);
+    det_scorer = &channels_.make<msg::TargetDetection>("tag_detector->scorer", 16);
+    bindings.frames = frames_.get();
+    bindings.range = range_source_.get();
+    bindings.detection_observer = det_scorer;
+  }
+  flight_ = std::make_unique<FlightGraph>(cfg_, bindings, recorder);
+  if (landing) {
+    scorer_ = std::make_unique<LandingScorerTask>(LandingScorerTask::Inputs{truth, status_scorer, *det_scorer},
+                                                  *platform_, cfg_.landing_sim.camera_rate_hz,
+                                                  cfg_.landing_sim.touchdown_tol_m, s_to_ns(cfg_.duration_s), stop);
+  } else if (cfg_.mission == "gap") {
     scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer}, cfg_.gap,
                                               cfg_.vehicle, s_to_ns(cfg_.duration_s), stop);
   } else if (is_pampc_mission(cfg_.mission)) {
@@ -94,6 +126,7 @@ SimGraph::~SimGraph() = default;
 
 void SimGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*plant_task_);
+  if (landing_sensors_) runtime.add(*landing_sensors_);
   flight_->add_to(runtime);
   runtime.add(*scorer_);
   if (recorder_task_) runtime.add(*recorder_task_);

@@ -16,9 +16,12 @@
 #include "core/runtime.hpp"
 #include "sim/sim_drivers.hpp"
 #include "sim/sim_vehicle_task.hpp"
+#include "sim/sim_landing_sensors_task.hpp"
+#include "core/frame_pool.hpp"
 #include "tasks/flight_graph.hpp"
 #include "tasks/gap_scorer_task.hpp"
 #include "tasks/hover_scorer_task.hpp"
+#include "tasks/landing_scorer_task.hpp"
 #include "tasks/pampc_scorer_task.hpp"
 #include "tasks/recorder_task.hpp"
 #include "tasks/sim_config.hpp"
@@ -52,6 +55,14 @@ class SimGraph {
   std::unique_ptr<FlightGraph> flight_;
   std::unique_ptr<ScorerTask> scorer_;
   std::unique_ptr<RecorderTask> recorder_task_;
+  // Landing world: the moving pad on textured ground, the down camera and the rangefinder.
+  std::unique_ptr<sim::PlatformPath> platform_;
+  std::unique_ptr<sim::Scene> scene_;
+  std::unique_ptr<sim::CameraRenderer> camera_;
+  std::unique_ptr<sim::Rangefinder> rangefinder_;
+  std::unique_ptr<FramePool> frames_;
+  std::unique_ptr<sim::SimRangeSource> range_source_;
+  std::unique_ptr<sim::SimLandingSensorsTask> landing_sensors_;
 };
 
 }  // namespace swiftlet::tasks

@@ -40,7 +40,7 @@ void TagDetectorTask::step(const Tick& /*tick*/) {
     out.distance_m = best_pose.p_C.norm();
     out.reprojection_px = best_pose.reprojection_error_px;
     out.id = best->id;
-    out_.push(out);
+    for (auto* ch : out_) ch->push(out);
     ++stats_.detections;
   }
   stats_.detect_ns.record(monotonic_now_ns() - t0);

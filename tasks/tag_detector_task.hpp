@@ -7,6 +7,7 @@
 // (tag_detector.hpp); this task is outside the rate-loop/EKF/MPC path and never blocks them.
 #pragma once
 #include <array>
+#include <vector>
 
 #include "core/channel.hpp"
 #include "core/frame_pool.hpp"
@@ -30,8 +31,10 @@ class TagDetectorTask final : public Task {
   };
   TagDetectorTask(perception::TagDetector& detector, const perception::TagPoseParams& pose,
                   const msg::CameraDescription& camera, FramePool& frames, Channel<msg::StateEstimate>& estimate,
-                  Channel<msg::TargetDetection>& out)
-      : detector_(detector), pose_(pose), camera_(camera), frames_(frames), estimate_in_(estimate), out_(out) {}
+                  std::vector<Channel<msg::TargetDetection>*> out)
+      : detector_(detector), pose_(pose), camera_(camera), frames_(frames), estimate_in_(estimate), out_(std::move(out)) {
+    frames_.filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
+  }
   const TaskSpec& spec() const override { return spec_; }
   bool has_input() const override { return !frames_.filled().empty(); }
   void step(const Tick& tick) override;
@@ -44,7 +47,7 @@ class TagDetectorTask final : public Task {
   msg::CameraDescription camera_;
   FramePool& frames_;
   Channel<msg::StateEstimate>& estimate_in_;
-  Channel<msg::TargetDetection>& out_;
+  std::vector<Channel<msg::TargetDetection>*> out_;
   msg::StateEstimate estimate_;
   std::array<perception::TagDetection, 8> found_{};
   uint64_t seq_ = 0;

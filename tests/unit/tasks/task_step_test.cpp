@@ -37,11 +37,15 @@ TEST(SensorIoTask, FansOutEverySampleWithFreshTraceIds) {
   Channel<msg::PoseMeasurement> p("p", 8);
   imu.queue.resize(3);
   pose.queue.resize(1);
-  SensorIoTask task(imu, pose, SensorIoTask::Outputs{{&a, &b}, {&p}});
+  FakeSource<msg::RangeSample, drivers::RangeSource> range;
+  range.queue.resize(2);
+  Channel<msg::RangeSample> r("r", 8);
+  SensorIoTask task(imu, pose, SensorIoTask::Outputs{{&a, &b}, {&p}, {&r}}, &range);
   task.step(Tick{});
   EXPECT_EQ(a.pushed(), 3u);
   EXPECT_EQ(b.pushed(), 3u);
   EXPECT_EQ(p.pushed(), 1u);
+  EXPECT_EQ(r.pushed(), 2u);
   msg::ImuSample s1, s2;
   ASSERT_TRUE(a.pop(s1));
   ASSERT_TRUE(a.pop(s2));

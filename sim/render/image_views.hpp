@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+// Zero-copy views of a GrayImage for OpenCV and the AprilTag library. The views alias the
+// image's buffer: they stay valid until the image is resized or destroyed (the renderer keeps
+// its output buffer for its whole life and overwrites it on every frame).
+#pragma once
+#include <apriltag/common/image_types.h>
+
+#include <opencv2/core/mat.hpp>
+
+#include "sim/render/gray_image.hpp"
+
+namespace swiftlet::sim {
+
+inline cv::Mat as_mat(GrayImage& im) {
+  return cv::Mat(im.height, im.width, CV_8UC1, im.data.data(), static_cast<size_t>(im.stride));
+}
+// Read-only by contract: cv::Mat has no const view type.
+inline cv::Mat as_mat(const GrayImage& im) {
+  return cv::Mat(im.height, im.width, CV_8UC1, const_cast<uint8_t*>(im.data.data()),
+                 static_cast<size_t>(im.stride));
+}
+
+// AprilTag reads but does not write the detection input.
+inline image_u8_t as_image_u8(const GrayImage& im) {
+  return image_u8_t{im.width, im.height, im.stride, const_cast<uint8_t*>(im.data.data())};
+}
+
+}  // namespace swiftlet::sim

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/sim_landing_sensors_task.hpp"
+
+#include <cstring>
+
+namespace swiftlet::sim {
+
+void SimLandingSensorsTask::step(const Tick& tick) {
+  if (ch_.truth_in.pop_latest(truth_)) have_truth_ = true;
+  if (!have_truth_) return;
+  const double t = ns_to_s(tick.now_ns);
+  const PlatformState pad = world_.platform.at(t);
+  Eigen::Isometry3d T_WP = Eigen::Isometry3d::Identity();
+  T_WP.translate(pad.p_W);
+  T_WP.rotate(Eigen::AngleAxisd(pad.theta_rad, Eigen::Vector3d::UnitZ()));
+  world_.scene.planes[static_cast<size_t>(world_.pad_plane)].T_WP = T_WP;
+
+  msg::RangeSample range;
+  if (world_.rangefinder.sample(tick.now_ns, truth_.p_WB, truth_.q_WB, &pad, world_.pad_size_m,
+                                range)) {
+    ch_.range_out.push(range);
+  }
+
+  if (tick.now_ns < next_frame_ns_) return;
+  next_frame_ns_ = tick.now_ns + camera_period_ns_;
+  uint32_t slot = 0;
+  if (!ch_.frames.acquire(slot)) return;  // the detector holds every buffer: frame dropped, counted
+  Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
+  T_WB.translate(truth_.p_WB);
+  T_WB.rotate(truth_.q_WB);
+  const CameraRenderer& cam = world_.camera;
+  const GrayImage& img = world_.camera.render(world_.scene, CameraRenderer::T_WC(T_WB, cam.camera()), frames_++);
+  uint8_t* dst = ch_.frames.data(slot);
+  for (int y = 0; y < img.height; ++y) {
+    std::memcpy(dst + static_cast<size_t>(y) * static_cast<size_t>(img.width),
+                img.data.data() + static_cast<size_t>(y) * static_cast<size_t>(img.stride), static_cast<size_t>(img.width));
+  }
+  msg::CameraFrame f;
+  f.header.stamp_ns = tick.now_ns;
+  f.header.seq = frame_seq_++;
+  f.slot = slot;
+  f.width = img.width;
+  f.height = img.height;
+  f.stride = img.width;
+  ch_.frames.publish(f);
+}
+
+}  // namespace swiftlet::sim

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+// Issue 05 end to end in lockstep: the rendered 752×480 down camera, libapriltag + PnP, the
+// platform EKF, the candidate planner and the landing state machine land the 1 kg quadrotor on
+// the pad driving a straight line at 1.2 m/s; the summary carries the DESIGN §5 landing metrics.
+#include <gtest/gtest.h>
+
+#include "run_swiftlet.hpp"
+
+namespace swiftlet::testing {
+namespace {
+
+TEST(LandingMission, LandsOnAPadDrivingALineAt1p2mps) {
+  const auto dir = fresh_dir("landing_line");
+  const RunResult r = run_swiftlet("sim landing --seed 1 --set platform.path=line --set platform.speed_mps=1.2 --out " +
+                                   dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  const auto& m = s["metrics"];
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
+  EXPECT_EQ(m["platform_path"].get<std::string>(), "line");
+  EXPECT_DOUBLE_EQ(m["platform_speed_mps"].get<double>(), 1.2);
+  EXPECT_TRUE(m["landed"].get<bool>());
+  EXPECT_LE(m["touchdown_err_m"].get<double>(), 0.25);
+  EXPECT_GT(m["time_to_land_s"].get<double>(), 0.0);
+  EXPECT_LT(m["detection_dropout_frac"].get<double>(), 0.5);
+  EXPECT_GT(s["tasks"]["tag_detector"]["runs"].get<int>(), 100);
+  EXPECT_GE(s["realtime_factor"].get<double>(), 5.0 * 0.5);  // DESIGN target 5; CI machines are shared
+  RecordProperty("touchdown_err_m", std::to_string(m["touchdown_err_m"].get<double>()));
+}
+
+TEST(LandingMission, BadLandingConfigExitsTwo) {
+  const auto dir = fresh_dir("landing_bad");
+  RunResult r = run_swiftlet("sim landing --set platform.path=zigzag --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("platform.path"), std::string::npos) << r.output;
+  r = run_swiftlet("sim landing --set tag_detector.decimate=2.5 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace swiftlet::testing
