@@ -6,7 +6,7 @@ MISSION ?= hover
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test bench campaign clean
+.PHONY: all deps configure build sim test bench campaign campaign-landing campaign-pampc clean
 
 all: build
 
@@ -39,3 +39,18 @@ campaign: build
 	  --vary "gap.roll_deg=0,gap.pitch_deg=0" --vary "gap.roll_deg=20,gap.pitch_deg=0" \
 	  --vary "gap.roll_deg=45,gap.pitch_deg=0" --vary "gap.roll_deg=30,gap.pitch_deg=30" \
 	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m --min-success 0.95
+
+# Issue 05's sweep: 20 seeds for each platform path and speed (the 2 s detection-gap runs are
+# still to come).
+campaign-landing: build
+	python3 tools/campaign.py landing --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-landing \
+	  $(foreach p,line circle figure8,$(foreach v,1.2 2.5 4.2,--vary "platform.path=$(p),platform.speed_mps=$(v)")) \
+	  --metrics touchdown_err_m,time_to_land_s,detection_dropout_frac --min-success 0.95
+
+# PAMPC experiments (B.5.2), perception-aware vs baseline.
+campaign-pampc: build
+	for m in pampc_circle pampc_hover_to_hover pampc_darkness; do \
+	  python3 tools/campaign.py $$m --seeds 10 --binary $(BUILD)/tasks/swiftlet --out out/campaign-$$m \
+	    --vary "mpc.perception_weight=1" --vary "mpc.perception_weight=0" \
+	    --metrics poi_visible_frac,poi_center_err_px_rms,pos_err_rms_m,max_pitch_deg,max_climb_m,vio_degraded_frac || exit 1; \
+	done
