@@ -12,7 +12,9 @@ namespace swiftlet::sim {
 namespace {
 
 constexpr float kNear = 1e-3f;  // m along the ray: nothing closer is seen
-constexpr int kChunkRows = 8;
+// Small chunks: a frame waits only for chunks a worker has claimed, and the shorter a chunk, the
+// less likely the worker is preempted (the machine is shared) while it holds one.
+constexpr int kChunkRows = 2;
 
 int padded(int w) { return (w + 3) & ~3; }  // rows in whole 4-lane vectors
 

@@ -20,7 +20,9 @@ inline cv::Mat as_mat(const GrayImage& im) {
                  static_cast<size_t>(im.stride));
 }
 
-// AprilTag reads but does not write the detection input.
+// AprilTag reads but does not write the detection input. Its detections put the centre of pixel
+// (0, 0) at (0.5, 0.5), the camera model (OpenCV) at (0, 0): subtract 0.5 from AprilTag corners
+// before using them with msg::CameraDescription or cv::solvePnP (render_tag_test measures this).
 inline image_u8_t as_image_u8(const GrayImage& im) {
   return image_u8_t{im.width, im.height, im.stride, const_cast<uint8_t*>(im.data.data())};
 }

@@ -14,8 +14,9 @@
 // centres where the detector samples those outer data bits show exactly the outer tag's bits (a
 // corner data cell of the inner tag sits on each), so the outer tag still decodes without a bit
 // error; among the matches, the one whose sampled cells agree most with their neighbours (robust
-// to blur at range). Needs a 10-cell family (tag36h11, tag36h10): the sample points then fall on
-// inner cell centres.
+// to blur at range); for the default tag36h11 id 0 that is id 582, turned by 180°. Needs a 10-cell
+// family (tag36h11, tag36h10): the sample points then fall on inner cell centres. Both tags are
+// centred on the pad, so either gives the pad's centre.
 #pragma once
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 // on, no motion blur, 2 rendering threads. BM_RenderFrameFisheye/752x480: the gap camera's view —
 // a forward 180° equidistant fisheye over the ground, walls, a gap frame with its opening and a
 // ball. Wall-clock time (the render spans two threads); the CPU column is the whole process's.
-// Variants: one thread, and 4-sample motion blur.
+// Variants: one thread (the cost on one core), and 4-sample motion blur.
 #include <benchmark/benchmark.h>
 
 #include "sim/render/camera_renderer.hpp"
@@ -54,17 +54,20 @@ void run(benchmark::State& state, const msg::CameraDescription& cam, const sim::
   }
 }
 
-void BM_RenderFrame(benchmark::State& state) {
+// 3 m above the pad's top face, off-centre and yawed.
+void landing_view(benchmark::State& state, int threads, int blur) {
   static const sim::Scene scene = landing_scene();
-  run(state, down_camera(), scene, pose(Eigen::Vector3d(0.3, -0.2, 3.4), 0.5), static_cast<int>(state.range(0)),
-      static_cast<int>(state.range(1)));
+  run(state, down_camera(), scene, pose(Eigen::Vector3d(0.3, -0.2, 3.4), 0.5), threads, blur);
 }
-BENCHMARK(BM_RenderFrame)->Name("BM_RenderFrame/752x480")->Args({2, 1})->ArgNames({"threads", "blur"})
-    ->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderFrame)->Name("BM_RenderFrame/752x480")->Args({1, 1})->ArgNames({"threads", "blur"})
-    ->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderFrame)->Name("BM_RenderFrame/752x480")->Args({2, 4})->ArgNames({"threads", "blur"})
-    ->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+void BM_RenderFrame(benchmark::State& state) { landing_view(state, 2, 1); }
+void BM_RenderFrameOneThread(benchmark::State& state) { landing_view(state, 1, 1); }
+void BM_RenderFrameBlur4(benchmark::State& state) { landing_view(state, 2, 4); }
+BENCHMARK(BM_RenderFrame)->Name("BM_RenderFrame/752x480")->UseRealTime()->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFrameOneThread)->Name("BM_RenderFrameOneThread/752x480")->UseRealTime()->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFrameBlur4)->Name("BM_RenderFrameBlur4/752x480")->UseRealTime()->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 sim::Scene gap_scene() {
   sim::Scene scene;
@@ -88,7 +91,7 @@ sim::Scene gap_scene() {
   return scene;
 }
 
-void BM_RenderFrameFisheye(benchmark::State& state) {
+void gap_view(benchmark::State& state, int threads) {
   static const sim::Scene scene = gap_scene();
   msg::CameraDescription cam;
   cam.model = msg::CameraDescription::Model::Equidistant;
@@ -96,11 +99,13 @@ void BM_RenderFrameFisheye(benchmark::State& state) {
   cam.cx_px = 375.5;
   cam.cy_px = 239.5;
   cam.fov_deg = 180.0;
-  run(state, cam, scene, pose(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0), static_cast<int>(state.range(0)), 1);
+  run(state, cam, scene, pose(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0), threads, 1);
 }
-BENCHMARK(BM_RenderFrameFisheye)->Name("BM_RenderFrameFisheye/752x480")->Arg(2)->ArgName("threads")
-    ->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderFrameFisheye)->Name("BM_RenderFrameFisheye/752x480")->Arg(1)->ArgName("threads")
-    ->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+void BM_RenderFrameFisheye(benchmark::State& state) { gap_view(state, 2); }
+void BM_RenderFrameFisheyeOneThread(benchmark::State& state) { gap_view(state, 1); }
+BENCHMARK(BM_RenderFrameFisheye)->Name("BM_RenderFrameFisheye/752x480")->UseRealTime()->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFrameFisheyeOneThread)->Name("BM_RenderFrameFisheyeOneThread/752x480")->UseRealTime()
+    ->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
