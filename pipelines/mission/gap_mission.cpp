@@ -42,12 +42,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
   switch (phase_) {
     case Phase::Idle: {
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (seconds(t_ns - first_valid_ns_) >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         yaw_ = yaw_of(x.q_WB);
         planning::AxisState3 a, b;
         a.p = x.p_WB;

@@ -13,6 +13,7 @@
 
 #include "core/msg/gap_description.hpp"
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 #include "pipelines/planning/gap_approach.hpp"
 #include "pipelines/planning/gap_traverse.hpp"
 
@@ -67,7 +68,7 @@ class GapMission final : public Mission {
   bool changed_ = false;
   bool planned_ = false;
   int64_t phase_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
+  IdleGate idle_;
   int64_t approach_t0_ns_ = 0;     // when the current approach primitive started
   int64_t approach_end_ns_ = 0;    // when the traverse starts
   double yaw_ = 0.0;

@@ -8,30 +8,19 @@
 namespace swiftlet::mission {
 
 
-void HoverMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
-  switch (mode_) {
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         start_W_ = x.p_WB;
         yaw_ = yaw_of(x.q_WB);
         const Eigen::Vector3d above = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
         hover_point_W_ = above + params_.waypoint_offset_m;
         ref_ = min_jerk_segment(start_W_, above, params_.takeoff_time_s, yaw_, t_ns);
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
@@ -40,7 +29,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
         ref_ = (hover_point_W_ - above).norm() > 1e-6
                    ? min_jerk_segment(above, hover_point_W_, params_.transfer_time_s, yaw_, t_ns)
                    : hold_segment(hover_point_W_, yaw_, t_ns, true);
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
       }
       break;
     case msg::MissionMode::Hover: {
@@ -49,12 +38,12 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
         Eigen::Vector3d low = hover_point_W_;
         low.z() = start_W_.z() + params_.land_approach_height_m;
         ref_ = min_jerk_segment(hover_point_W_, low, params_.land_time_s, yaw_, t_ns);
-        enter(msg::MissionMode::Land, t_ns);
+        clock_.enter(msg::MissionMode::Land, t_ns);
       }
       break;
     }
     case msg::MissionMode::Land: {
-      const int64_t descent_t0 = mode_t0_ns_ + static_cast<int64_t>(params_.land_time_s * 1e9);
+      const int64_t descent_t0 = clock_.entered_ns() + static_cast<int64_t>(params_.land_time_s * 1e9);
       if (t_ns >= descent_t0 && !descending_) {
         descending_ = true;
         // Constant-speed descent, long enough to reach well below the ground: contact ends it.
@@ -70,7 +59,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
         if (touchdown_since_ns_ < 0) touchdown_since_ns_ = t_ns;
         if (static_cast<double>(t_ns - touchdown_since_ns_) * 1e-9 >= params_.touchdown_hold_s) {
           ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
-          enter(msg::MissionMode::Landed, t_ns);
+          clock_.enter(msg::MissionMode::Landed, t_ns);
         }
       } else {
         touchdown_since_ns_ = -1;
@@ -81,12 +70,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       ref_.armed = false;
       break;
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = mode_ == msg::MissionMode::Landed;
-  return out;
+  return clock_.output(ref_, clock_.mode() == msg::MissionMode::Landed);
 }
 
 }  // namespace swiftlet::mission

@@ -12,6 +12,7 @@
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 
 namespace swiftlet::mission {
 
@@ -47,16 +48,13 @@ class HoverMission final : public Mission {
  public:
   explicit HoverMission(const HoverMissionParams& params) : params_(params) {}
   Output step(const msg::StateEstimate& x, int64_t t_ns) override;
-  msg::MissionMode mode() const { return mode_; }
+  msg::MissionMode mode() const { return clock_.mode(); }
   const Eigen::Vector3d& hover_point_W() const { return hover_point_W_; }
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
   HoverMissionParams params_;
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
+  ModeClock clock_;
+  IdleGate idle_;
   int64_t touchdown_since_ns_ = -1;
   bool descending_ = false;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();

@@ -28,12 +28,6 @@ LandingMission::LandingMission(const LandingMissionParams& params)
   waypoints_.reserve(64);
 }
 
-void LandingMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 void LandingMission::on_detection(const msg::TargetDetection& d) {
   const auto u = ekf_.update(d.p_W, d.header.stamp_ns);
   if (u != estimation::PlatformEkf::Update::Rejected && u != estimation::PlatformEkf::Update::Stale) {
@@ -80,7 +74,7 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
     if (matched_since_ns_ < 0) matched_since_ns_ = t_ns;
     if (static_cast<double>(t_ns - matched_since_ns_) * 1e-9 >= params_.land_hold_s) {
       descent_z0_ = std::max(x.p_WB.z() - now.p_W.z(), 0.0);
-      enter(msg::MissionMode::Land, t_ns);
+      clock_.enter(msg::MissionMode::Land, t_ns);
     }
   } else {
     matched_since_ns_ = -1;
@@ -91,7 +85,7 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
 // position, velocity, acceleration now), the height above it falling at descent_speed_mps.
 void LandingMission::descend(int64_t t_ns) {
   const estimation::PlatformPrediction p = ekf_.predict(t_ns);
-  const double t_land = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  const double t_land = clock_.in_mode_s(t_ns);
   const double h = descent_z0_ - params_.descent_speed_mps * t_land;
   msg::ReferenceSegment seg;
   seg.header.stamp_ns = t_ns;
@@ -106,29 +100,24 @@ void LandingMission::descend(int64_t t_ns) {
 }
 
 LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
   const bool seen = last_detection_ns_ >= 0;
-  switch (mode_) {
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         yaw_ = yaw_of(x.q_WB);
         const double z = x.p_WB.z() + params_.explore_height_m;
         waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, z, params_.lawnmower_spacing_m);
         const Eigen::Vector3d above = x.p_WB + Eigen::Vector3d(0, 0, params_.explore_height_m);
         ref_ = min_jerk_segment(x.p_WB, above, params_.takeoff_time_s, yaw_, t_ns);
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
       if (seen) {
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
       } else if (t_mode >= params_.takeoff_time_s) {
         // Exploration starts at the waypoint nearest to where the climb ended.
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
@@ -138,13 +127,13 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         }
         next_wp_ = best;
         next_waypoint(here, t_ns);
-        enter(msg::MissionMode::Explore, t_ns);
+        clock_.enter(msg::MissionMode::Explore, t_ns);
       }
       break;
     case msg::MissionMode::Explore:
       if (seen && static_cast<double>(t_ns - last_detection_ns_) * 1e-9 < params_.lost_s) {
         executing_.reset();
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
         track(x, t_ns);
       } else if (t_ns >= segment_end_ns_) {
         next_waypoint(msg::sample(ref_, t_ns).p_W, t_ns);
@@ -164,7 +153,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         }
         next_wp_ = best;
         next_waypoint(here, t_ns);
-        enter(msg::MissionMode::Explore, t_ns);
+        clock_.enter(msg::MissionMode::Explore, t_ns);
       } else {
         track(x, t_ns);
       }
@@ -174,7 +163,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         // The pad has not been seen for too long to trust its prediction: climb back and track.
         executing_.reset();
         matched_since_ns_ = -1;
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
         track(x, t_ns);
         break;
       }
@@ -185,7 +174,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
                                     : x.p_WB.z() - p.p_W.z() < params_.touchdown_range_m;
       if (low) {
         ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
-        enter(msg::MissionMode::Landed, t_ns);
+        clock_.enter(msg::MissionMode::Landed, t_ns);
       }
       break;
     }
@@ -193,12 +182,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       ref_.armed = false;
       break;
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = mode_ == msg::MissionMode::Landed;
-  return out;
+  return clock_.output(ref_, clock_.mode() == msg::MissionMode::Landed);
 }
 
 }  // namespace swiftlet::mission

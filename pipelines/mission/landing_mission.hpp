@@ -19,6 +19,7 @@
 
 #include "pipelines/estimation/platform_ekf.hpp"
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 #include "pipelines/planning/landing_planner.hpp"
 
 namespace swiftlet::mission {
@@ -72,12 +73,11 @@ class LandingMission final : public Mission {
   void on_detection(const msg::TargetDetection& d) override;
   void on_range(const msg::RangeSample& r) override { range_ = r; }
 
-  msg::MissionMode mode() const { return mode_; }
+  msg::MissionMode mode() const { return clock_.mode(); }
   const estimation::PlatformEkf& platform() const { return ekf_; }
   uint64_t replans() const { return replans_; }
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
   void track(const msg::StateEstimate& x, int64_t t_ns);
   void descend(int64_t t_ns);
@@ -87,10 +87,8 @@ class LandingMission final : public Mission {
   estimation::PlatformEkf ekf_;
   std::vector<Eigen::Vector3d> waypoints_;
   size_t next_wp_ = 0;
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
+  ModeClock clock_;
+  IdleGate idle_;
   int64_t last_detection_ns_ = -1;
   int64_t matched_since_ns_ = -1;
   int64_t segment_end_ns_ = 0;

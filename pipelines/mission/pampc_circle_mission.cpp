@@ -20,12 +20,6 @@ Eigen::Vector3d PampcCircleMission::circle_W(double tau_s) const {
                          params_.poi_W.y() + params_.radius_m * std::sin(phi), params_.height_m);
 }
 
-void PampcCircleMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 msg::ReferenceSegment PampcCircleMission::with_poi(msg::ReferenceSegment seg) const {
   seg.poi_W = params_.poi_W;
   seg.has_poi = true;
@@ -33,17 +27,12 @@ msg::ReferenceSegment PampcCircleMission::with_poi(msg::ReferenceSegment seg) co
 }
 
 PampcCircleMission::Output PampcCircleMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
-  switch (mode_) {
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         const Eigen::Vector2d d = x.p_WB.head<2>() - params_.poi_W.head<2>();
         phi0_rad_ = d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0;
         start_W_ = circle_W(0.0);
@@ -52,31 +41,31 @@ PampcCircleMission::Output PampcCircleMission::step(const msg::StateEstimate& x,
         to.p = start_W_;
         // Take-off without the point of interest: it only comes into view on the way up.
         ref_ = min_jerk_segment(from, to, params_.takeoff_time_s, yaw_of(x.q_WB), phi(0.0) + std::numbers::pi, t_ns);
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
       if (t_mode >= params_.takeoff_time_s) {
         ref_ = with_poi(hold_segment(start_W_, phi(0.0) + std::numbers::pi, t_ns, true));
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
       }
       break;
     case msg::MissionMode::Hover:
       if (final_hover_) {
         done_ = done_ || t_mode >= params_.final_hover_s;
       } else if (t_mode >= params_.settle_s) {
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
       }
       break;
     default:
       break;
   }
-  if (mode_ == msg::MissionMode::Track) {
-    const double tau = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  if (clock_.mode() == msg::MissionMode::Track) {
+    const double tau = clock_.in_mode_s(t_ns);
     if (tau >= profile_.duration_s()) {
       ref_ = with_poi(hold_segment(circle_W(tau), ref_.yaw0_rad, t_ns, true));
       final_hover_ = true;
-      enter(msg::MissionMode::Hover, t_ns);
+      clock_.enter(msg::MissionMode::Hover, t_ns);
     } else {
       ref_ = with_poi(fit_quintic_segment([&](double s) { return circle_W(tau + s); }, t_ns, params_.window_s));
       // Facing the point of interest from the reference position: yaw = φ + π, unwrapped (a
@@ -86,12 +75,7 @@ PampcCircleMission::Output PampcCircleMission::step(const msg::StateEstimate& x,
       ref_.yaw1_rad = phi(tau + params_.window_s) + std::numbers::pi;
     }
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = done_;
-  return out;
+  return clock_.output(ref_, done_);
 }
 
 }  // namespace swiftlet::mission

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -47,24 +48,21 @@ class PampcCircleMission final : public Mission {
  public:
   explicit PampcCircleMission(const PampcCircleParams& params);
   Output step(const msg::StateEstimate& x, int64_t t_ns) override;
-  msg::MissionMode mode() const { return mode_; }
+  msg::MissionMode mode() const { return clock_.mode(); }
   // The reference in Track, τ seconds after the laps began.
   Eigen::Vector3d circle_W(double tau_s) const;
   double phi(double tau_s) const;  // its angle about the point of interest, unwrapped
   const RestToRestProfile& profile() const { return profile_; }
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
   msg::ReferenceSegment with_poi(msg::ReferenceSegment seg) const;
 
   PampcCircleParams params_;
   RestToRestProfile profile_;
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
+  ModeClock clock_;
+  IdleGate idle_;
   bool done_ = false;
   bool final_hover_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
   double phi0_rad_ = 0.0;  // angle of the start point about the point of interest
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   msg::ReferenceSegment ref_;

@@ -83,15 +83,9 @@ const Eigen::Vector3d& PampcDarknessMission::spot_for(const Eigen::Vector3d& p_W
                                                                                          : params_.spot_b_W;
 }
 
-void PampcDarknessMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 PampcDarknessMission::Output PampcDarknessMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
   // No heading in the air (B.5.2): the perception objective turns the vehicle. The segment's yaw
   // (the current one) only matters to the position-controller fallback, which ignores heading_free.
   const auto look_at_spot = [&](msg::ReferenceSegment seg, const Eigen::Vector3d& ahead_W) {
@@ -101,53 +95,43 @@ PampcDarknessMission::Output PampcDarknessMission::step(const msg::StateEstimate
     seg.yaw0_rad = seg.yaw1_rad = yaw_of(x.q_WB);
     return seg;
   };
-  switch (mode_) {
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         yaw_ = yaw_of(x.q_WB);
         ref_ = min_jerk_segment(x.p_WB, track_W(0.0), params_.takeoff_time_s, yaw_, t_ns);
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
-      if (t_mode >= params_.takeoff_time_s) enter(msg::MissionMode::Hover, t_ns);
+      if (t_mode >= params_.takeoff_time_s) clock_.enter(msg::MissionMode::Hover, t_ns);
       break;
     case msg::MissionMode::Hover:
       if (final_hover_) {
         done_ = done_ || t_mode >= params_.final_hover_s;
       } else if (t_mode >= params_.settle_s) {
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
       }
       break;
     default:
       break;
   }
-  if (mode_ == msg::MissionMode::Track) {
-    const double tau = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  if (clock_.mode() == msg::MissionMode::Track) {
+    const double tau = clock_.in_mode_s(t_ns);
     if (tau >= profile_.duration_s()) {
       final_hover_ = true;
-      enter(msg::MissionMode::Hover, t_ns);
+      clock_.enter(msg::MissionMode::Hover, t_ns);
     } else {
       ref_ = look_at_spot(fit_quintic_segment([&](double s) { return track_W(tau + s); }, t_ns, params_.window_s),
                           track_W(tau + params_.lookahead_s));
     }
   }
-  if (mode_ == msg::MissionMode::Hover) {
+  if (clock_.mode() == msg::MissionMode::Hover) {
     const Eigen::Vector3d p = final_hover_ ? track_W(profile_.duration_s()) : track_W(0.0);
     ref_ = look_at_spot(hold_segment(p, yaw_, t_ns, true), p);
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = done_;
-  return out;
+  return clock_.output(ref_, done_);
 }
 
 }  // namespace swiftlet::mission

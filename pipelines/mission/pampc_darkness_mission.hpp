@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -89,24 +90,21 @@ class PampcDarknessMission final : public Mission {
  public:
   explicit PampcDarknessMission(const PampcDarknessParams& params);
   Output step(const msg::StateEstimate& x, int64_t t_ns) override;
-  msg::MissionMode mode() const { return mode_; }
+  msg::MissionMode mode() const { return clock_.mode(); }
   const RoundedRectangle& track() const { return track_; }
   const RestToRestProfile& profile() const { return profile_; }
   Eigen::Vector3d track_W(double tau_s) const { return track_.position(profile_.arc_m(tau_s)); }
   const Eigen::Vector3d& spot_for(const Eigen::Vector3d& p_W) const;  // the nearer spot
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
 
   PampcDarknessParams params_;
   RoundedRectangle track_;
   RestToRestProfile profile_;
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
+  ModeClock clock_;
+  IdleGate idle_;
   bool done_ = false;
   bool final_hover_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
   double yaw_ = 0.0;  // for the position-controller fallback: the heading at take-off
   msg::ReferenceSegment ref_;
 };

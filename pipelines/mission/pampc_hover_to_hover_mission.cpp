@@ -12,41 +12,30 @@ PampcHoverToHoverMission::PampcHoverToHoverMission(const PampcHoverToHoverParams
   yaw_ = std::hypot(d.x(), d.y()) > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0;
 }
 
-void PampcHoverToHoverMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 PampcHoverToHoverMission::Output PampcHoverToHoverMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
   const auto with_poi = [this](msg::ReferenceSegment seg) {
     seg.poi_W = params_.poi_W;
     seg.has_poi = true;
     return seg;
   };
-  switch (mode_) {
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         planning::AxisState3 from, to;
         from.p = x.p_WB;
         to.p = params_.p1_W;
         ref_ = min_jerk_segment(from, to, params_.takeoff_time_s, yaw_of(x.q_WB), yaw_, t_ns);
         yaw_ = ref_.yaw1_rad;
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
       if (t_mode >= params_.takeoff_time_s) {
         ref_ = with_poi(hold_segment(params_.p1_W, yaw_, t_ns, true));
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
       }
       break;
     case msg::MissionMode::Hover:
@@ -54,7 +43,7 @@ PampcHoverToHoverMission::Output PampcHoverToHoverMission::step(const msg::State
         ref_ = with_poi(params_.jump == PampcHoverToHoverParams::Jump::Step
                             ? hold_segment(params_.p2_W, yaw_, t_ns, true)
                             : min_jerk_segment(params_.p1_W, params_.p2_W, params_.jump_time_s, yaw_, t_ns));
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
       }
       break;
     case msg::MissionMode::Track: {
@@ -62,19 +51,14 @@ PampcHoverToHoverMission::Output PampcHoverToHoverMission::step(const msg::State
       if (t_mode >= jump + params_.hold_s) {
         ref_ = with_poi(hold_segment(params_.p2_W, yaw_, t_ns, true));
         done_ = true;
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
       }
       break;
     }
     default:
       break;
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = done_;
-  return out;
+  return clock_.output(ref_, done_);
 }
 
 }  // namespace swiftlet::mission

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 
 namespace swiftlet::mission {
 
@@ -42,19 +43,16 @@ class PampcHoverToHoverMission final : public Mission {
  public:
   explicit PampcHoverToHoverMission(const PampcHoverToHoverParams& params);
   Output step(const msg::StateEstimate& x, int64_t t_ns) override;
-  msg::MissionMode mode() const { return mode_; }
+  msg::MissionMode mode() const { return clock_.mode(); }
   double heading_rad() const { return yaw_; }
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
 
   PampcHoverToHoverParams params_;
   double yaw_ = 0.0;  // body x from p1 towards p2
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
+  ModeClock clock_;
+  IdleGate idle_;
   bool done_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
   msg::ReferenceSegment ref_;
 };
 

@@ -17,12 +17,6 @@ bool track_window_fits(const TrackMissionParams& p, const SampledTrajectory& tra
 TrackMission::TrackMission(const TrackMissionParams& params, const SampledTrajectory& trajectory)
     : params_(params), traj_(trajectory) {}
 
-void TrackMission::enter(msg::MissionMode mode, int64_t t_ns) {
-  mode_ = mode;
-  mode_t0_ns_ = t_ns;
-  changed_ = true;
-}
-
 Eigen::Vector3d TrackMission::trajectory_position(double t_track_s) const {
   return traj_.position(traj_.t_begin() + params_.start_s + t_track_s) + offset_W_;
 }
@@ -30,7 +24,7 @@ Eigen::Vector3d TrackMission::trajectory_position(double t_track_s) const {
 // The trajectory from now over the preview window as one quintic (the MPC samples it over its
 // whole horizon; position controllers read its start).
 msg::ReferenceSegment TrackMission::track_segment(int64_t t_ns) const {
-  const double t_track = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  const double t_track = clock_.in_mode_s(t_ns);
   msg::ReferenceSegment seg =
       fit_quintic_segment([&](double tau) { return trajectory_position(t_track + tau); }, t_ns, params_.window_s);
   const double t0 = traj_.t_begin() + params_.start_s + t_track;
@@ -40,18 +34,13 @@ msg::ReferenceSegment TrackMission::track_segment(int64_t t_ns) const {
 }
 
 TrackMission::Output TrackMission::step(const msg::StateEstimate& x, int64_t t_ns) {
-  changed_ = false;
-  const double t_mode = static_cast<double>(t_ns - mode_t0_ns_) * 1e-9;
+  clock_.begin_step();
+  const double t_mode = clock_.in_mode_s(t_ns);
   const double t_start = traj_.t_begin() + params_.start_s;
-  switch (mode_) {
+  switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (!x.valid) {
-        first_valid_ns_ = -1;
-        break;
-      }
-      if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-      if (static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= params_.idle_s) {
+      if (idle_.passed(x, t_ns, params_.idle_s)) {
         const Eigen::Vector3d above = x.p_WB + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
         offset_W_ = above - traj_.position(t_start);
         // Whole turns only: the recorded heading is kept, unwrapped to the nearest turn.
@@ -59,18 +48,18 @@ TrackMission::Output TrackMission::step(const msg::StateEstimate& x, int64_t t_n
         yaw_offset_ = unwrap_near(yaw_of(x.q_WB), yaw0) - yaw0;
         ref_ = min_jerk_segment(x.p_WB, above, params_.takeoff_time_s, yaw_of(x.q_WB), t_ns);
         ref_.yaw1_rad = yaw0 + yaw_offset_;
-        enter(msg::MissionMode::Takeoff, t_ns);
+        clock_.enter(msg::MissionMode::Takeoff, t_ns);
       }
       break;
     case msg::MissionMode::Takeoff:
       if (t_mode >= params_.takeoff_time_s) {
         ref_ = hold_segment(trajectory_position(0.0), traj_.yaw(t_start) + yaw_offset_, t_ns, true);
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
       }
       break;
     case msg::MissionMode::Hover:
       if (!braking_done_ && t_mode >= params_.settle_s) {
-        enter(msg::MissionMode::Track, t_ns);
+        clock_.enter(msg::MissionMode::Track, t_ns);
         ref_ = track_segment(t_ns);
       }
       break;
@@ -86,19 +75,14 @@ TrackMission::Output TrackMission::step(const msg::StateEstimate& x, int64_t t_n
         from.a = r.a_W;
         to.p = r.p_W + 0.5 * params_.brake_s * r.v_W;
         ref_ = min_jerk_segment(from, to, params_.brake_s, r.yaw_rad, r.yaw_rad, t_ns);
-        enter(msg::MissionMode::Hover, t_ns);
+        clock_.enter(msg::MissionMode::Hover, t_ns);
         braking_done_ = true;
       }
       break;
     default:
       break;
   }
-  Output out;
-  out.reference = ref_;
-  out.mode = mode_;
-  out.mode_changed = changed_;
-  out.done = braking_done_ && mode_ == msg::MissionMode::Hover && t_mode >= params_.brake_s + params_.hold_s;
-  return out;
+  return clock_.output(ref_, braking_done_ && clock_.mode() == msg::MissionMode::Hover && t_mode >= params_.brake_s + params_.hold_s);
 }
 
 }  // namespace swiftlet::mission

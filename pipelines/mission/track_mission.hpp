@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
 #include "pipelines/mission/sampled_trajectory.hpp"
 
 namespace swiftlet::mission {
@@ -52,16 +53,13 @@ class TrackMission final : public Mission {
   Eigen::Vector3d trajectory_position(double t_track_s) const;
 
  private:
-  void enter(msg::MissionMode mode, int64_t t_ns);
   msg::ReferenceSegment track_segment(int64_t t_ns) const;
 
   TrackMissionParams params_;
   const SampledTrajectory& traj_;
-  msg::MissionMode mode_ = msg::MissionMode::Idle;
-  bool changed_ = false;
+  ModeClock clock_;
+  IdleGate idle_;
   bool braking_done_ = false;
-  int64_t mode_t0_ns_ = 0;
-  int64_t first_valid_ns_ = -1;
   Eigen::Vector3d offset_W_ = Eigen::Vector3d::Zero();  // trajectory → world translation
   double yaw_offset_ = 0.0;                             // recorded yaw unwrapped near the vehicle's
   msg::ReferenceSegment ref_;
