@@ -14,29 +14,21 @@ GapScorerTask::GapScorerTask(Inputs in, const msg::GapDescription& gap, const ms
       stop_(stop) {}
 
 void GapScorerTask::step(const Tick& tick) {
-  msg::ReferenceSegment next;
-  bool have_next = in_.reference.pop(next);
-  msg::MissionStatus status;
-  bool have_status = in_.status.pop(status);
+  reference_.begin();
+  status_.begin();
   const Eigen::Vector3d n_W = gap_.R_WG().col(2);
   msg::StateEstimate truth;
   while (in_.truth.pop(truth)) {
     const int64_t t = truth.header.stamp_ns;
-    while (have_next && next.t0_ns <= t) {
-      reference_ = next;
-      have_next = in_.reference.pop(next);
-    }
-    while (have_status && status.header.stamp_ns <= t) {
-      status_ = status;
-      have_status = in_.status.pop(status);
-    }
+    reference_.advance_to(t);
+    status_.advance_to(t);
     monitor_.update(truth.p_WB, truth.q_WB);
-    if ((truth.q_WB * Eigen::Vector3d::UnitZ()).z() < -0.5 && status_.mode != msg::MissionMode::GapTraverse) {
+    if ((truth.q_WB * Eigen::Vector3d::UnitZ()).z() < -0.5 && status_.current().mode != msg::MissionMode::GapTraverse) {
       crashed_ = true;  // upside down outside the traverse: lost control
     }
     if (truth.p_WB.z() < -0.5) crashed_ = true;
-    if (status_.mode == msg::MissionMode::GapTraverse) {
-      const msg::ReferenceState r = msg::sample(reference_, t);
+    if (status_.current().mode == msg::MissionMode::GapTraverse) {
+      const msg::ReferenceState r = msg::sample(reference_.current(), t);
       const double side = n_W.dot(r.p_W - gap_.center_W);
       if (prev_ref_side_ && (*prev_ref_side_ < 0.0) != (side < 0.0) && !pos_err_at_gap_m_) {
         pos_err_at_gap_m_ = (truth.p_WB - r.p_W).norm();
@@ -44,22 +36,20 @@ void GapScorerTask::step(const Tick& tick) {
       }
       prev_ref_side_ = side;
     }
-    if (status_.mode == msg::MissionMode::Recover) saw_recover_ = true;
-    if (saw_recover_ && status_.mode == msg::MissionMode::Hover && truth.v_WB.norm() < 0.3 &&
+    if (status_.current().mode == msg::MissionMode::Recover) saw_recover_ = true;
+    if (saw_recover_ && status_.current().mode == msg::MissionMode::Hover && truth.v_WB.norm() < 0.3 &&
         (truth.q_WB * Eigen::Vector3d::UnitZ()).z() > 0.95) {
       recovered_ = true;
     }
-    if (status_.done && !done_) {
+    if (status_.current().done && !done_) {
       done_ = true;
       done_ns_ = t;
     }
   }
-  if (have_next) reference_ = next;
-  while (in_.reference.pop(next)) reference_ = next;
-  if (have_status) status_ = status;
-  while (in_.status.pop(status)) status_ = status;
+  reference_.finish();
+  status_.finish();
 
-  if (status_.mode == msg::MissionMode::Failsafe && failure_.empty()) failure_ = "planner found no feasible plan";
+  if (status_.current().mode == msg::MissionMode::Failsafe && failure_.empty()) failure_ = "planner found no feasible plan";
   if (crashed_ && failure_.empty()) failure_ = "crashed";
   if (monitor_.collided() && failure_.empty()) failure_ = "collided with the gap frame";
   if (crashed_ || monitor_.collided() || (done_ && tick.now_ns - done_ns_ >= kNsPerS / 2)) stop_.store(true);

@@ -41,8 +41,8 @@ class GapScorerTask final : public ScorerTask {
   sim::GapCollisionMonitor monitor_;
   int64_t time_limit_ns_;
   std::atomic<bool>& stop_;
-  msg::ReferenceSegment reference_;
-  msg::MissionStatus status_;
+  ReferenceReplay reference_{in_.reference};
+  StatusReplay status_{in_.status};
   std::optional<double> prev_ref_side_;
   std::optional<double> pos_err_at_gap_m_, vel_err_at_gap_mps_;
   bool saw_recover_ = false;

@@ -24,29 +24,24 @@ void HoverScorerTask::step(const Tick& tick) {
   in_.status.pop_latest(status_);
   // References and truth interleave in time; the reference in force is the newest one whose
   // segment started no later than the truth sample (segments are published at 50 Hz).
-  msg::ReferenceSegment next;
-  bool have_next = in_.reference.pop(next);
+  reference_.begin();
   msg::StateEstimate truth;
   while (in_.truth.pop(truth)) {
-    while (have_next && next.t0_ns <= truth.header.stamp_ns) {
-      reference_ = next;
-      have_next = in_.reference.pop(next);
-    }
+    reference_.advance_to(truth.header.stamp_ns);
     const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
     if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) {
       score_.crashed = true;
       if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
     }
     if (status_.mode == scored_mode_) {
-      const double err = (truth.p_WB - msg::sample(reference_, truth.header.stamp_ns).p_W).norm();
+      const double err = (truth.p_WB - msg::sample(reference_.current(), truth.header.stamp_ns).p_W).norm();
       score_.max_speed = std::max(score_.max_speed, truth.v_WB.norm());
       ++score_.hover_samples;
       score_.sum_sq_err += err * err;
       score_.max_err = std::max(score_.max_err, err);
     }
   }
-  if (have_next) reference_ = next;  // rest of the queue is newer than any truth seen so far
-  while (in_.reference.pop(next)) reference_ = next;
+  reference_.finish();
 
   if (status_.done && !score_.landed) {
     score_.landed = true;

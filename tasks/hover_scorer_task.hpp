@@ -54,7 +54,7 @@ class HoverScorerTask final : public ScorerTask {
   std::atomic<bool>& stop_;
   msg::MissionMode scored_mode_;
   HoverScore score_;
-  msg::ReferenceSegment reference_;
+  ReferenceReplay reference_{in_.reference};
   msg::MissionStatus status_;
 };
 

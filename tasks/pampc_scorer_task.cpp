@@ -20,10 +20,10 @@ void PampcScorerTask::score_sample(const msg::StateEstimate& truth) {
     crashed_ = true;
     if (failure_.empty()) failure_ = "crashed: vehicle upside down or below ground";
   }
-  if (status_.mode != msg::MissionMode::Track) return;
+  if (status_.current().mode != msg::MissionMode::Track) return;
   PampcScore& s = score_;
   ++s.samples;
-  const msg::ReferenceState r = msg::sample(reference_, truth.header.stamp_ns);
+  const msg::ReferenceState r = msg::sample(reference_.current(), truth.header.stamp_ns);
   const double err = (truth.p_WB - r.p_W).norm();
   s.sum_sq_err += err * err;
   s.max_err = std::max(s.max_err, err);
@@ -36,10 +36,10 @@ void PampcScorerTask::score_sample(const msg::StateEstimate& truth) {
   // ZYX Euler pitch: the nose's elevation, whatever the heading (x_B.z = −sin θ).
   s.max_pitch_deg = std::max(s.max_pitch_deg, std::abs(std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0))) * 180.0 / M_PI);
   s.max_climb_m = std::max(s.max_climb_m, truth.p_WB.z() - r.p_W.z());
-  if (reference_.has_poi) {
+  if (reference_.current().has_poi) {
     ++s.poi_samples;
     Eigen::Vector2d px;
-    if (sim::landmark_in_view(setup_.camera, truth.p_WB, truth.q_WB, reference_.poi_W, setup_.min_depth_m,
+    if (sim::landmark_in_view(setup_.camera, truth.p_WB, truth.q_WB, reference_.current().poi_W, setup_.min_depth_m,
                               setup_.world, px)) {
       ++s.poi_visible;
       s.sum_sq_center_px += (px - Eigen::Vector2d(setup_.camera.cx_px, setup_.camera.cy_px)).squaredNorm();
@@ -54,31 +54,21 @@ void PampcScorerTask::score_sample(const msg::StateEstimate& truth) {
 void PampcScorerTask::step(const Tick& tick) {
   // References and status interleave with truth in time: each truth sample is scored with the
   // newest reference whose segment started, and the newest status stamped, no later than it.
-  msg::ReferenceSegment next;
-  bool have_next = in_.reference.pop(next);
-  msg::MissionStatus status;
-  bool have_status = in_.status.pop(status);
+  reference_.begin();
+  status_.begin();
   msg::StateEstimate truth;
   while (in_.truth.pop(truth)) {
     const int64_t t = truth.header.stamp_ns;
-    while (have_next && next.t0_ns <= t) {
-      reference_ = next;
-      have_next = in_.reference.pop(next);
-    }
-    while (have_status && status.header.stamp_ns <= t) {
-      status_ = status;
-      have_status = in_.status.pop(status);
-    }
+    reference_.advance_to(t);
+    status_.advance_to(t);
     score_sample(truth);
-    if (status_.done && !done_) {
+    if (status_.current().done && !done_) {
       done_ = true;
       done_ns_ = t;
     }
   }
-  if (have_next) reference_ = next;  // the rest is newer than any truth seen so far
-  while (in_.reference.pop(next)) reference_ = next;
-  if (have_status) status_ = status;
-  while (in_.status.pop(status)) status_ = status;
+  reference_.finish();
+  status_.finish();
 
   if (crashed_ || !failure_.empty() || (done_ && tick.now_ns - done_ns_ >= kNsPerS / 5)) stop_.store(true);
   if (tick.now_ns >= setup_.time_limit_ns && !done_) {

@@ -73,8 +73,8 @@ class PampcScorerTask final : public ScorerTask {
   const MpcTask* mpc_;
   std::atomic<bool>& stop_;
   PampcScore score_;
-  msg::ReferenceSegment reference_;
-  msg::MissionStatus status_;
+  ReferenceReplay reference_{in_.reference};
+  StatusReplay status_{in_.status};
   bool crashed_ = false;
   bool done_ = false;
   int64_t done_ns_ = -1;
