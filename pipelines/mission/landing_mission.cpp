@@ -35,6 +35,14 @@ void LandingMission::on_detection(const msg::TargetDetection& d) {
   }
 }
 
+size_t LandingMission::nearest_waypoint(const Eigen::Vector3d& p) const {
+  size_t best = 0;
+  for (size_t i = 1; i < waypoints_.size(); ++i) {
+    if ((waypoints_[i] - p).norm() < (waypoints_[best] - p).norm()) best = i;
+  }
+  return best;
+}
+
 // Rest-to-rest min-jerk to the next lawnmower waypoint (nearest first when (re)entering).
 void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
   const Eigen::Vector3d& to = waypoints_[next_wp_];
@@ -121,11 +129,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       } else if (t_mode >= params_.takeoff_time_s) {
         // Exploration starts at the waypoint nearest to where the climb ended.
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
-        size_t best = 0;
-        for (size_t i = 1; i < waypoints_.size(); ++i) {
-          if ((waypoints_[i] - here).norm() < (waypoints_[best] - here).norm()) best = i;
-        }
-        next_wp_ = best;
+        next_wp_ = nearest_waypoint(here);
         next_waypoint(here, t_ns);
         clock_.enter(msg::MissionMode::Explore, t_ns);
       }
@@ -147,11 +151,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         ekf_.reset();
         last_detection_ns_ = -1;
         matched_since_ns_ = -1;
-        size_t best = 0;
-        for (size_t i = 1; i < waypoints_.size(); ++i) {
-          if ((waypoints_[i] - here).norm() < (waypoints_[best] - here).norm()) best = i;
-        }
-        next_wp_ = best;
+        next_wp_ = nearest_waypoint(here);
         next_waypoint(here, t_ns);
         clock_.enter(msg::MissionMode::Explore, t_ns);
       } else {

@@ -78,6 +78,7 @@ class LandingMission final : public Mission {
   uint64_t replans() const { return replans_; }
 
  private:
+  size_t nearest_waypoint(const Eigen::Vector3d& p) const;
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
   void track(const msg::StateEstimate& x, int64_t t_ns);
   void descend(int64_t t_ns);
