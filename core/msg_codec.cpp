@@ -336,4 +336,43 @@ bool Codec<msg::MissionStatus>::decode(const json& j, msg::MissionStatus& m, std
   return f.ok();
 }
 
+// ---- TargetDetection -------------------------------------------------------------------------
+const char* Codec<msg::TargetDetection>::schema_name() { return "swiftlet.TargetDetection"; }
+const std::string& Codec<msg::TargetDetection>::json_schema() {
+  static const std::string s =
+      schema("TargetDetection", {{"header", kHeader}, {"p_W", kVec3}, {"distance_m", kNumber},
+                                 {"reprojection_px", kNumber}, {"id", kInteger}});
+  return s;
+}
+json Codec<msg::TargetDetection>::encode(const msg::TargetDetection& m) {
+  return {{"header", header(m.header)}, {"p_W", vec3(m.p_W)}, {"distance_m", m.distance_m},
+          {"reprojection_px", m.reprojection_px}, {"id", m.id}};
+}
+bool Codec<msg::TargetDetection>::decode(const json& j, msg::TargetDetection& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.vec3("p_W", m.p_W);
+  f.num("distance_m", m.distance_m);
+  f.num("reprojection_px", m.reprojection_px);
+  f.num("id", m.id);
+  return f.ok();
+}
+
+// ---- RangeSample -----------------------------------------------------------------------------
+const char* Codec<msg::RangeSample>::schema_name() { return "swiftlet.RangeSample"; }
+const std::string& Codec<msg::RangeSample>::json_schema() {
+  static const std::string s = schema("RangeSample", {{"header", kHeader}, {"range_m", kNumber}, {"valid", kBool}});
+  return s;
+}
+json Codec<msg::RangeSample>::encode(const msg::RangeSample& m) {
+  return {{"header", header(m.header)}, {"range_m", m.range_m}, {"valid", m.valid}};
+}
+bool Codec<msg::RangeSample>::decode(const json& j, msg::RangeSample& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.num("range_m", m.range_m);
+  f.num("valid", m.valid);
+  return f.ok();
+}
+
 }  // namespace swiftlet::codec

@@ -12,8 +12,10 @@
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/pose_measurement.hpp"
+#include "core/msg/range_sample.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
+#include "core/msg/target_detection.hpp"
 
 namespace swiftlet::codec {
 
@@ -39,6 +41,8 @@ SWIFTLET_DECLARE_CODEC(msg::MotorCommand)
 SWIFTLET_DECLARE_CODEC(msg::ArmCommand)
 SWIFTLET_DECLARE_CODEC(msg::ReferenceSegment)
 SWIFTLET_DECLARE_CODEC(msg::MissionStatus)
+SWIFTLET_DECLARE_CODEC(msg::TargetDetection)
+SWIFTLET_DECLARE_CODEC(msg::RangeSample)
 #undef SWIFTLET_DECLARE_CODEC
 
 }  // namespace swiftlet::codec

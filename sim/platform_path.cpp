@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace swiftlet::sim {
 
@@ -21,6 +22,32 @@ void arc(const Eigen::Vector2d& p0, double th0, double r, double sign, double s,
 }
 
 }  // namespace
+
+const char* to_string(PlatformParams::Path path) {
+  switch (path) {
+    case PlatformParams::Path::Line:
+      return "line";
+    case PlatformParams::Path::Circle:
+      return "circle";
+    case PlatformParams::Path::Figure8:
+      return "figure8";
+  }
+  return "?";
+}
+
+PlatformParams randomized(const PlatformParams& params, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  PlatformParams out = params;
+  const double r = params.start_jitter_m * std::sqrt(uniform());  // uniform over the disc
+  const double phi = 2.0 * std::numbers::pi * uniform();
+  out.start_W.x() += r * std::cos(phi);
+  out.start_W.y() += r * std::sin(phi);
+  out.heading_deg += params.heading_jitter_deg * (2.0 * uniform() - 1.0);
+  out.start_jitter_m = 0.0;
+  out.heading_jitter_deg = 0.0;
+  return out;
+}
 
 PlatformState PlatformPath::at(double t_s) const {
   const double v = params_.speed_mps;

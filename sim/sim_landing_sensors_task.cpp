@@ -23,13 +23,26 @@ void SimLandingSensorsTask::step(const Tick& tick) {
 
   if (tick.now_ns < next_frame_ns_) return;
   next_frame_ns_ = tick.now_ns + camera_period_ns_;
-  uint32_t slot = 0;
-  if (!ch_.frames.acquire(slot)) return;  // the detector holds every buffer: frame dropped, counted
   Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
   T_WB.translate(truth_.p_WB);
   T_WB.rotate(truth_.q_WB);
   const CameraRenderer& cam = world_.camera;
-  const GrayImage& img = world_.camera.render(world_.scene, CameraRenderer::T_WC(T_WB, cam.camera()), frames_++);
+  const Eigen::Isometry3d T_WC = CameraRenderer::T_WC(T_WB, cam.camera());
+  if (blackout_.gap_s > 0.0) {
+    if (first_in_view_ns_ < 0) {
+      const Eigen::Vector3d p_C = T_WC.inverse() * pad.p_W;
+      const msg::CameraDescription& c = cam.camera();
+      if (c.in_fov(p_C) && c.in_image(c.project(p_C))) first_in_view_ns_ = tick.now_ns;
+    }
+    const double since_s = first_in_view_ns_ >= 0 ? ns_to_s(tick.now_ns - first_in_view_ns_) : -1.0;
+    if (since_s >= blackout_.after_s && since_s < blackout_.after_s + blackout_.gap_s) {
+      ++blacked_out_;
+      return;
+    }
+  }
+  uint32_t slot = 0;
+  if (!ch_.frames.acquire(slot)) return;  // the detector holds every buffer: frame dropped, counted
+  const GrayImage& img = world_.camera.render(world_.scene, T_WC, frames_++);
   uint8_t* dst = ch_.frames.data(slot);
   for (int y = 0; y < img.height; ++y) {
     std::memcpy(dst + static_cast<size_t>(y) * static_cast<size_t>(img.width),

@@ -34,11 +34,18 @@ class SimLandingSensorsTask final : public Task {
     FramePool& frames;
     Channel<msg::RangeSample>& range_out;
   };
-  SimLandingSensorsTask(World world, Channels ch, double camera_rate_hz)
-      : world_(world), ch_(ch), camera_period_ns_(static_cast<int64_t>(1e9 / camera_rate_hz)) {}
+  // A forced detection gap (fault injection): no frame is published for gap_s, starting after_s
+  // after the first frame that had the pad in view. gap_s = 0: none.
+  struct Blackout {
+    double gap_s = 0.0;
+    double after_s = 0.0;
+  };
+  SimLandingSensorsTask(World world, Channels ch, double camera_rate_hz, Blackout blackout)
+      : world_(world), ch_(ch), camera_period_ns_(static_cast<int64_t>(1e9 / camera_rate_hz)), blackout_(blackout) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   uint64_t frames_rendered() const { return frames_; }
+  uint64_t frames_blacked_out() const { return blacked_out_; }
 
  private:
   TaskSpec spec_{"sim_sensors", Periodic{10 * kNsPerMs, 0}, 90, -1, 0};
@@ -48,6 +55,9 @@ class SimLandingSensorsTask final : public Task {
   int64_t next_frame_ns_ = 0;
   uint64_t frames_ = 0;
   uint64_t frame_seq_ = 0;
+  Blackout blackout_;
+  int64_t first_in_view_ns_ = -1;
+  uint64_t blacked_out_ = 0;
   msg::StateEstimate truth_;
   bool have_truth_ = false;
 };

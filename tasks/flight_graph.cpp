@@ -18,7 +18,7 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   if (landing && (b.frames == nullptr || b.range == nullptr)) {
     throw std::runtime_error("landing: needs the down camera's frames and a rangefinder");
   }
-  Channel<msg::StateEstimate>* est_tag = landing ? &channels_.make<msg::StateEstimate>("ekf->tag_detector", 8) : nullptr;
+  Channel<msg::StateEstimate>* est_tag = landing ? &channels_.make<msg::StateEstimate>("ekf->tag_detector", 32) : nullptr;
   Channel<msg::TargetDetection>* det_mission =
       landing ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
   Channel<msg::RangeSample>* range_mission = landing ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
@@ -81,7 +81,9 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   if (recorder != nullptr) {
     // Capacities cover a 20 ms recorder period at the producers' rates with margin.
     sensor_io_->record_to(&recorder->add_topic<msg::ImuSample>("/imu", 256),
-                          &recorder->add_topic<msg::PoseMeasurement>("/pose", 32));
+                          &recorder->add_topic<msg::PoseMeasurement>("/pose", 32),
+                          landing ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
+    if (tag_task_) tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8));
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
     auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
     if (controller_) controller_->record_to(&rate_topic);

@@ -14,18 +14,18 @@ std::string LandingScorerTask::failure_reason() const {
 
 nlohmann::ordered_json LandingScorerTask::metrics() const {
   const sim::PlatformParams& p = platform_.params();
-  const char* path = p.path == sim::PlatformParams::Path::Line     ? "line"
-                     : p.path == sim::PlatformParams::Path::Circle ? "circle"
-                                                                   : "figure8";
   const double expected = tracking_s_ * camera_rate_hz_;
-  return {{"platform_path", path},
+  return {{"platform_path", sim::to_string(p.path)},
           {"platform_speed_mps", p.speed_mps},
+          {"platform_start_W", {p.start_W.x(), p.start_W.y()}},  // after the seeded jitter
+          {"platform_heading_deg", p.heading_deg},
           {"landed", landed_},
           {"touchdown_err_m", touchdown_err_m_},
           {"time_to_land_s", landed_ && takeoff_ns_ >= 0 ? ns_to_s(landed_ns_ - takeoff_ns_) : -1.0},
           {"detection_dropout_frac",
            expected > 0.0 ? std::clamp(1.0 - static_cast<double>(tracking_detections_) / expected, 0.0, 1.0) : 1.0},
-          {"crashed", crashed_}};
+          {"crashed", crashed_},
+          {"frames_blacked_out", sensors_ != nullptr ? sensors_->frames_blacked_out() : 0}};
 }
 
 void LandingScorerTask::step(const Tick& tick) {

@@ -15,6 +15,7 @@
 #include "core/task.hpp"
 #include "core/time.hpp"
 #include "sim/platform_path.hpp"
+#include "sim/sim_landing_sensors_task.hpp"
 #include "tasks/scorer_task.hpp"
 
 namespace swiftlet::tasks {
@@ -35,6 +36,8 @@ class LandingScorerTask final : public ScorerTask {
   bool success() const override { return landed_ && !crashed_ && touchdown_err_m_ <= tol_m_; }
   std::string failure_reason() const override;
   nlohmann::ordered_json metrics() const override;
+  // Reports the frames a forced detection gap (fault.detection_gap_s) kept from the detector.
+  void observe_blackout(const sim::SimLandingSensorsTask* sensors) { sensors_ = sensors; }
 
  private:
   TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
@@ -54,6 +57,7 @@ class LandingScorerTask final : public ScorerTask {
   double tracking_s_ = 0.0;       // time in Track or Land
   uint64_t tracking_detections_ = 0;
   int64_t last_ns_ = -1;
+  const sim::SimLandingSensorsTask* sensors_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

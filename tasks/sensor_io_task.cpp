@@ -26,6 +26,7 @@ void SensorIoTask::step(const Tick& tick) {
     msg::RangeSample r;
     while (range_->read(r)) {
       for (auto* ch : out_.range) ch->push(r);
+      if (rec_range_ != nullptr) rec_range_->push(tick.now_ns, r);
     }
   }
 }

@@ -24,9 +24,11 @@ class SensorIoTask final : public Task {
       : imu_(imu), pose_(pose), range_(range), out_(std::move(out)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
-  void record_to(Recorder::Topic<msg::ImuSample>* imu, Recorder::Topic<msg::PoseMeasurement>* pose) {
+  void record_to(Recorder::Topic<msg::ImuSample>* imu, Recorder::Topic<msg::PoseMeasurement>* pose,
+                 Recorder::Topic<msg::RangeSample>* range = nullptr) {
     rec_imu_ = imu;
     rec_pose_ = pose;
+    rec_range_ = range;
   }
 
  private:
@@ -40,6 +42,7 @@ class SensorIoTask final : public Task {
   const uint16_t stage_pose_ = trace_name("pose_sample");
   Recorder::Topic<msg::ImuSample>* rec_imu_ = nullptr;
   Recorder::Topic<msg::PoseMeasurement>* rec_pose_ = nullptr;
+  Recorder::Topic<msg::RangeSample>* rec_range_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -66,6 +66,19 @@ struct LandingSimParams {
   }
 };
 
+// Injected faults (DESIGN §4 `fault.*`). detection_gap_s: the down camera goes dark (no frames
+// reach the tag detector) for this long, starting detection_gap_after_s after the pad first came
+// into its view — a forced gap during tracking (issue 05); 0 = none.
+struct FaultParams {
+  double detection_gap_s = 0.0;
+  double detection_gap_after_s = 3.0;
+  template <class V> void visit(V& v) {
+    v.num("detection_gap_s", detection_gap_s, 0.0, 3600.0, "down-camera blackout duration, s (0: none)");
+    v.num("detection_gap_after_s", detection_gap_after_s, 0.0, 3600.0,
+          "blackout start after the pad first comes into the camera's view, s");
+  }
+};
+
 struct SimConfig {
   std::string mission;          // from the command line
   std::string vehicle_file = "foldable_580g";
@@ -93,6 +106,7 @@ struct SimConfig {
   sim::RangefinderParams rangefinder;
   sim::RenderParams render;
   LandingSimParams landing_sim;
+  FaultParams fault;
   msg::GapDescription gap;
   PerceptionParams perception;
   msg::VehicleDescription vehicle;  // from the vehicle file
@@ -123,6 +137,7 @@ struct SimConfig {
     v.section("rangefinder", rangefinder);
     v.section("render", render);
     v.section("landing_sim", landing_sim);
+    v.section("fault", fault);
     v.section("gap", gap);
     v.section("perception", perception);
   }

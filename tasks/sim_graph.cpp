@@ -63,7 +63,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   plant_task_ = std::make_unique<sim::SimVehicleTask>(
       *plant_, *imu_model_, *pose_sensor_,
       sim::SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
-  FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_, &ref_scorer, &status_scorer};
+  // The landing scorer reads no references: no observer channel to fill and drop.
+  FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_, landing ? nullptr : &ref_scorer,
+                                 &status_scorer};
   Channel<msg::TargetDetection>* det_scorer = nullptr;
   if (landing) {
     // The pad's tags define what the onboard tag pose expects (onboard: configure tag_pose for
@@ -74,6 +76,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
     cfg_.tag_pose.tag_size_m = pad.outer.size_m;
     cfg_.tag_pose.nested_tag_id = pad.inner.id;
     cfg_.tag_pose.nested_tag_size_m = pad.inner.size_m > 0.0 ? pad.inner.size_m : cfg_.tag_pose.nested_tag_size_m;
+    cfg_.platform = sim::randomized(cfg_.platform, seed * 0x9E3779B97F4A7C15ULL + 5);
     platform_ = std::make_unique<sim::PlatformPath>(cfg_.platform);
     camera_ = std::make_unique<sim::CameraRenderer>(cfg_.vehicle.camera, cfg_.render, seed * 0x9E3779B97F4A7C15ULL + 3);
     rangefinder_ = std::make_unique<sim::Rangefinder>(cfg_.rangefinder, seed * 0x9E3779B97F4A7C15ULL + 4);
@@ -82,7 +85,8 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
     range_source_ = std::make_unique<sim::SimRangeSource>(range);
     landing_sensors_ = std::make_unique<sim::SimLandingSensorsTask>(
         sim::SimLandingSensorsTask::World{*scene_, pad.plane, cfg_.pad.size_m, *platform_, *camera_, *rangefinder_},
-        sim::SimLandingSensorsTask::Channels{*truth_sensors, *frames_, range}, cfg_.landing_sim.camera_rate_hz);
+        sim::SimLandingSensorsTask::Channels{*truth_sensors, *frames_, range}, cfg_.landing_sim.camera_rate_hz,
+        sim::SimLandingSensorsTask::Blackout{cfg_.fault.detection_gap_s, cfg_.fault.detection_gap_after_s});
     det_scorer = &channels_.make<msg::TargetDetection>("tag_detector->scorer", 16);
     bindings.frames = frames_.get();
     bindings.range = range_source_.get();
@@ -93,6 +97,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
     scorer_ = std::make_unique<LandingScorerTask>(LandingScorerTask::Inputs{truth, status_scorer, *det_scorer},
                                                   *platform_, cfg_.landing_sim.camera_rate_hz,
                                                   cfg_.landing_sim.touchdown_tol_m, s_to_ns(cfg_.duration_s), stop);
+    static_cast<LandingScorerTask&>(*scorer_).observe_blackout(landing_sensors_.get());
   } else if (cfg_.mission == "gap") {
     scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer}, cfg_.gap,
                                               cfg_.vehicle, s_to_ns(cfg_.duration_s), stop);

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // tag_detector, on data (camera frames, 20 Hz on the down camera, F.2.2): the newest frame from
 // the frame pool → AprilTag detection (perception::TagDetector) → PnP of the pad's tag
-// (perception::estimate_tag_pose) → the pad position in W from the newest vehicle estimate
-// (perception::tag_in_world) → msg::TargetDetection stamped with the frame's capture time.
+// (perception::estimate_tag_pose) → the pad position in W from the vehicle estimate at the
+// frame's capture time (perception::tag_in_world) → msg::TargetDetection stamped with that time.
+// Estimates (250 Hz) are drained into a short history on every frame: the one used is the last
+// at or before the capture, not the newest — at 5 m/s, 20 ms of staleness is 10 cm on the pad.
 // Older frames waiting in the pool are released unseen. libapriltag allocates inside detect()
 // (tag_detector.hpp); this task is outside the rate-loop/EKF/MPC path and never blocks them.
 #pragma once
@@ -12,6 +14,7 @@
 #include "core/channel.hpp"
 #include "core/frame_pool.hpp"
 #include "core/histogram.hpp"
+#include "core/recorder.hpp"
 #include "core/msg/camera.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
@@ -39,6 +42,7 @@ class TagDetectorTask final : public Task {
   bool has_input() const override { return !frames_.filled().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
+  void record_to(Recorder::Topic<msg::TargetDetection>* topic) { rec_ = topic; }
 
  private:
   TaskSpec spec_{"tag_detector", OnData{}, 30, -1, 0};
@@ -48,10 +52,15 @@ class TagDetectorTask final : public Task {
   FramePool& frames_;
   Channel<msg::StateEstimate>& estimate_in_;
   std::vector<Channel<msg::TargetDetection>*> out_;
-  msg::StateEstimate estimate_;
+  const msg::StateEstimate* estimate_at(int64_t t_ns) const;
+  static constexpr size_t kHistory = 32;  // 128 ms at 250 Hz: covers a frame period and detection time
+  std::array<msg::StateEstimate, kHistory> history_{};
+  size_t history_next_ = 0;
+  size_t history_size_ = 0;
   std::array<perception::TagDetection, 8> found_{};
   uint64_t seq_ = 0;
   Stats stats_;
+  Recorder::Topic<msg::TargetDetection>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

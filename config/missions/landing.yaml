@@ -6,15 +6,26 @@
 vehicle_file: landing_1kg
 duration_s: 90.0
 landing:
-  explore_height_m: 4.0
-  area_lo_W: [-12.0, -12.0, 0.0]
-  area_hi_W: [12.0, 12.0, 0.0]
-  lawnmower_spacing_m: 5.0
+  explore_height_m: 6.0     # footprint ~14 m across-track × 9 m along-track at fx = 320 px
+  area_lo_W: [-18.0, -12.0, 0.0]   # the vehicle starts at the origin
+  area_hi_W: [6.0, 12.0, 0.0]
+  lawnmower_spacing_m: 10.0
   track_height_m: 1.5
-platform:                 # line: along x at y = 4; circle: centre (-10+6·0, 4+6); figure-eight: lobes at y = 4 ± 6
+  planner:
+    horizon_s: 5.0         # approaching: long candidates, urged on by the time weight
+    near_horizon_s: 3.0    # above the pad
+    max_tilt_deg: 20.0
+    time_weight: 2000.0
+    limits:
+      f_max_mps2: 15.0      # T/W 1.85 gives 18.1 m/s²; keep a margin for the controller
+  platform_ekf:
+    sigma_omega_rw: 0.5     # the figure-eight flips its turn rate at the crossing
+platform:                 # from (-12, 0) along +x: line; circle about (-12, 6); figure-eight lobes about (-12, ±6)
   path: line
   speed_mps: 1.2
-  start_W: [-10.0, 4.0, 0.0]
+  start_W: [-12.0, 0.0, 0.0]
+  start_jitter_m: 3.0     # per seed: start within 3 m, heading within ±30°
+  heading_jitter_deg: 30.0
   heading_deg: 0.0
   radius_m: 6.0
 imu:

@@ -91,6 +91,7 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
     t_ns_ = t_ns;
     initialized_ = true;
     have_first_ = false;
+    rejected_run_ = 0;
     return Update::Initialized;
   }
   if (t_ns < t_ns_) return Update::Stale;
@@ -103,8 +104,16 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
   const Eigen::Matrix3d S_inv = S.inverse();
   if (r.dot(S_inv * r) > params_.gate_chi2) {
     ++rejected_;
+    // A run of rejections means the filter, not the detector, is wrong (a confident state on the
+    // wrong course rejects every true detection forever): start again from this detection.
+    if (++rejected_run_ >= params_.reinit_after_rejections) {
+      reset();
+      ++reinits_;
+      return update(z_W, t_ns);
+    }
     return Update::Rejected;
   }
+  rejected_run_ = 0;
   const Eigen::Matrix<double, kN, 3> K = P_.leftCols<3>() * S_inv;
   x_ += K * r;
   // Joseph form keeps P symmetric positive definite.

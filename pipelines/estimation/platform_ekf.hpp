@@ -28,6 +28,7 @@ struct PlatformEkfParams {
   double max_init_gap_s = 1.0;        // older first detections are replaced
   double gate_chi2 = 16.3;            // chi²(3) 99.9 %
   double max_step_s = 0.01;           // propagation sub-step
+  int reinit_after_rejections = 5;    // this many gated detections in a row re-initialize
 
   template <class V> void visit(V& v) {
     v.num("sigma_z_m", sigma_z_m, 1e-4, 10.0, "detection position noise per axis, m");
@@ -41,6 +42,8 @@ struct PlatformEkfParams {
     v.num("max_init_gap_s", max_init_gap_s, 0.02, 100.0, "first detection older than this restarts the init, s");
     v.num("gate_chi2", gate_chi2, 1.0, 1e6, "squared Mahalanobis distance rejecting a detection");
     v.num("max_step_s", max_step_s, 1e-4, 1.0, "longest propagation sub-step, s");
+    v.num("reinit_after_rejections", reinit_after_rejections, 1, 1000000,
+          "consecutive gated detections that restart the filter from the newest one");
   }
 };
 
@@ -75,6 +78,7 @@ class PlatformEkf {
   const State& state() const { return x_; }
   const Cov& covariance() const { return P_; }
   uint64_t rejected() const { return rejected_; }
+  uint64_t reinits() const { return reinits_; }
 
   // The model (F.2 + turn rate) integrated over dt, with its Jacobian (for tests).
   static State propagate(const State& x, double dt, Cov* F = nullptr);
@@ -90,6 +94,8 @@ class PlatformEkf {
   State x_ = State::Zero();
   Cov P_ = Cov::Zero();
   uint64_t rejected_ = 0;
+  int rejected_run_ = 0;
+  uint64_t reinits_ = 0;
 };
 
 }  // namespace swiftlet::estimation

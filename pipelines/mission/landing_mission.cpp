@@ -53,8 +53,22 @@ void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
   next_wp_ = (next_wp_ + 1) % waypoints_.size();
 }
 
+// How far the approach still is, in [0, 1]: 1 while far from the pad (beyond approach_far_m) or
+// after losing sight of it, 0 once within approach_near_m, linear in between. It sets the aim
+// height (exploration height → track_height_m) and the planner's urgency.
+double LandingMission::approach(const msg::StateEstimate& x, int64_t t_ns) const {
+  if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.climb_after_s) return 1.0;
+  const estimation::PlatformPrediction now = ekf_.predict(t_ns);
+  const double d = (x.p_WB.head<2>() - now.p_W.head<2>()).norm();
+  const double span = std::max(params_.approach_far_m - params_.approach_near_m, 1e-6);
+  return std::clamp((d - params_.approach_near_m) / span, 0.0, 1.0);
+}
+
 void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   if (!ekf_.initialized()) return;  // first detection only: keep the current reference
+  const double far = approach(x, t_ns);
+  const double high = std::max(explore_z_W_ - ekf_.predict(t_ns).p_W.z(), params_.track_height_m);
+  const double h = params_.track_height_m + far * (high - params_.track_height_m);
   const msg::ReferenceState r = msg::sample(ref_, t_ns);
   planning::AxisState3 from;
   from.p = r.p_W;
@@ -63,12 +77,12 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   const auto target = [&](double tau) {
     const estimation::PlatformPrediction p = ekf_.predict(t_ns + static_cast<int64_t>(tau * 1e9));
     planning::TargetState s;
-    s.p = p.p_W + Eigen::Vector3d(0.0, 0.0, params_.track_height_m);
+    s.p = p.p_W + Eigen::Vector3d(0.0, 0.0, h);
     s.v = p.v_W;
     s.a = p.a_W;
     return s;
   };
-  const auto fresh = planner_.plan(from, target);
+  const auto fresh = planner_.plan(from, target, nullptr, far);
   if (fresh && (!executing_ || planner_.should_replace(*executing_, *fresh))) {
     executing_ = fresh;
     ref_ = planning::to_segment(fresh->primitive, t_ns, yaw_, yaw_, true);
@@ -76,7 +90,8 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   }
   // Above the pad, matched (F.2.6): time to land.
   const estimation::PlatformPrediction now = ekf_.predict(t_ns);
-  const bool above = (x.p_WB.head<2>() - now.p_W.head<2>()).norm() < params_.land_xy_tol_m;
+  const bool above = (x.p_WB.head<2>() - now.p_W.head<2>()).norm() < params_.land_xy_tol_m &&
+                     x.p_WB.z() - now.p_W.z() < params_.track_height_m + 0.5;
   const bool matched = (x.v_WB.head<2>() - now.v_W.head<2>()).norm() < params_.land_vel_tol_mps;
   if (above && matched) {
     if (matched_since_ns_ < 0) matched_since_ns_ = t_ns;
@@ -116,8 +131,8 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
       if (idle_.passed(x, t_ns, params_.idle_s)) {
         yaw_ = yaw_of(x.q_WB);
-        const double z = x.p_WB.z() + params_.explore_height_m;
-        waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, z, params_.lawnmower_spacing_m);
+        explore_z_W_ = x.p_WB.z() + params_.explore_height_m;
+        waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, explore_z_W_, params_.lawnmower_spacing_m);
         const Eigen::Vector3d above = x.p_WB + Eigen::Vector3d(0, 0, params_.explore_height_m);
         ref_ = min_jerk_segment(x.p_WB, above, params_.takeoff_time_s, yaw_, t_ns);
         clock_.enter(msg::MissionMode::Takeoff, t_ns);
@@ -159,8 +174,12 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       }
       break;
     case msg::MissionMode::Land: {
-      if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.lost_s) {
-        // The pad has not been seen for too long to trust its prediction: climb back and track.
+      const double unseen_s = static_cast<double>(t_ns - last_detection_ns_) * 1e-9;
+      const double above_pad_m = x.p_WB.z() - ekf_.predict(t_ns).p_W.z();
+      const bool off_pad = range_.valid && range_.range_m > above_pad_m + params_.off_pad_range_m;
+      if ((unseen_s > params_.land_lost_s && above_pad_m > params_.blind_height_m) || off_pad) {
+        // The pad has not been seen for too long to trust its prediction, or the rangefinder
+        // says it is not below: climb back and track.
         executing_.reset();
         matched_since_ns_ = -1;
         clock_.enter(msg::MissionMode::Track, t_ns);

@@ -8,7 +8,7 @@
 //          the pad is not seen for lost_s)
 //        → Land (above the pad with matched velocity for land_hold_s: descend at a fixed speed
 //          while following the pad's predicted motion in x, y; back to Track if the pad has not
-//          been seen for lost_s)
+//          been seen for land_lost_s while still above blind_height_m)
 //        → Landed (motors off once the rangefinder reads below touchdown_range_m).
 #pragma once
 #include <cstdint>
@@ -33,12 +33,25 @@ struct LandingMissionParams {
   double lawnmower_spacing_m = 5.0;   // distance between exploration rows
   double explore_speed_mps = 2.5;     // mean speed between waypoints
   double track_height_m = 1.5;        // above the pad while tracking
+  // Approach from the exploration height: the aim point's height falls from explore_height_m
+  // (far) to track_height_m (near) with the horizontal distance to the pad, so the wide footprint
+  // keeps the pad in view while the vehicle is still catching up.
+  double approach_far_m = 4.0;
+  double approach_near_m = 1.0;
+  double climb_after_s = 0.5;         // pad unseen this long while tracking: aim high again
   double land_xy_tol_m = 0.2;         // "above the platform" …
   double land_vel_tol_mps = 0.3;      // … "and moving at the same velocity" …
   double land_hold_s = 0.5;           // … for this long → Land
   double descent_speed_mps = 0.5;
   double touchdown_range_m = 0.1;     // motors off below this rangefinder reading
   double lost_s = 3.0;                // no detection for this long while tracking → Explore
+  // The descent is blind only at the end: above blind_height_m, a pad unseen for land_lost_s
+  // aborts it (back to Track, climbing) — a wrong prediction would otherwise land beside the pad.
+  double land_lost_s = 0.5;
+  double blind_height_m = 0.35;
+  // A rangefinder reading this much longer than the estimated height above the pad means the
+  // beam misses the pad (it sees the ground beside it): the descent is aborted, not finished.
+  double off_pad_range_m = 0.1;
   planning::LandingPlannerParams planner;
   estimation::PlatformEkfParams platform_ekf;
 
@@ -51,12 +64,23 @@ struct LandingMissionParams {
     v.num("lawnmower_spacing_m", lawnmower_spacing_m, 0.5, 100.0, "distance between exploration rows, m");
     v.num("explore_speed_mps", explore_speed_mps, 0.2, 20.0, "mean speed between exploration waypoints, m/s");
     v.num("track_height_m", track_height_m, 0.2, 20.0, "height above the pad while tracking, m");
+    v.num("approach_far_m", approach_far_m, 0.0, 100.0,
+          "horizontal distance to the pad beyond which tracking aims at the exploration height, m");
+    v.num("approach_near_m", approach_near_m, 0.0, 100.0,
+          "horizontal distance to the pad within which tracking aims at track_height_m, m");
+    v.num("climb_after_s", climb_after_s, 0.0, 60.0,
+          "time without a detection after which tracking aims at the exploration height again, s");
     v.num("land_xy_tol_m", land_xy_tol_m, 0.01, 5.0, "horizontal distance to the pad that counts as above it, m");
     v.num("land_vel_tol_mps", land_vel_tol_mps, 0.01, 5.0, "velocity difference that counts as matched, m/s");
     v.num("land_hold_s", land_hold_s, 0.0, 10.0, "time above the pad, matched, before descending, s");
     v.num("descent_speed_mps", descent_speed_mps, 0.05, 5.0, "vertical speed of the landing descent, m/s");
     v.num("touchdown_range_m", touchdown_range_m, 0.01, 2.0, "rangefinder reading that stops the motors, m");
     v.num("lost_s", lost_s, 0.1, 60.0, "time without a detection that ends tracking, s");
+    v.num("land_lost_s", land_lost_s, 0.05, 60.0, "time without a detection that aborts the descent, s");
+    v.num("blind_height_m", blind_height_m, 0.0, 10.0,
+          "height above the pad below which the descent continues without detections, m");
+    v.num("off_pad_range_m", off_pad_range_m, 0.0, 10.0,
+          "range beyond the estimated height above the pad that aborts the descent (beam on the ground), m");
     v.section("planner", planner);
     v.section("platform_ekf", platform_ekf);
   }
@@ -81,6 +105,7 @@ class LandingMission final : public Mission {
   size_t nearest_waypoint(const Eigen::Vector3d& p) const;
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
   void track(const msg::StateEstimate& x, int64_t t_ns);
+  double approach(const msg::StateEstimate& x, int64_t t_ns) const;
   void descend(int64_t t_ns);
 
   LandingMissionParams params_;
@@ -95,6 +120,7 @@ class LandingMission final : public Mission {
   int64_t segment_end_ns_ = 0;
   double yaw_ = 0.0;
   double descent_z0_ = 0.0;  // height above the pad when the descent began
+  double explore_z_W_ = 0.0;  // world height of the exploration rows
   std::optional<planning::LandingCandidate> executing_;
   msg::RangeSample range_;
   msg::ReferenceSegment ref_;

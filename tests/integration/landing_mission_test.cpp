@@ -28,6 +28,37 @@ TEST(LandingMission, LandsOnAPadDrivingALineAt1p2mps) {
   RecordProperty("touchdown_err_m", std::to_string(m["touchdown_err_m"].get<double>()));
 }
 
+// The thesis' hardest case (Fig. F.7): the pad drives a figure-eight at 4.2 m/s, so its turn rate
+// flips sign at every crossing. The seed sets the platform's start and heading (3 m, ±30°).
+TEST(LandingMission, LandsOnAPadDrivingAFigureEightAt4p2mps) {
+  const auto dir = fresh_dir("landing_figure8");
+  const RunResult r = run_swiftlet("sim landing --seed 4 --set platform.path=figure8 --set platform.speed_mps=4.2 --out " +
+                                   dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  const auto& m = s["metrics"];
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
+  EXPECT_EQ(m["platform_path"].get<std::string>(), "figure8");
+  EXPECT_DOUBLE_EQ(m["platform_speed_mps"].get<double>(), 4.2);
+  EXPECT_LE(m["touchdown_err_m"].get<double>(), 0.25);
+  EXPECT_EQ(m["frames_blacked_out"].get<int>(), 0);
+  RecordProperty("touchdown_err_m", std::to_string(m["touchdown_err_m"].get<double>()));
+}
+
+// A forced 2 s camera blackout while tracking (fault.detection_gap_s): the platform EKF's
+// prediction carries the vehicle through it, and it still lands on the pad.
+TEST(LandingMission, LandsThroughAForcedTwoSecondDetectionGap) {
+  const auto dir = fresh_dir("landing_gap");
+  const RunResult r = run_swiftlet("sim landing --seed 1 --set platform.path=line --set platform.speed_mps=4.2 "
+                                   "--set fault.detection_gap_s=2 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  const auto& m = s["metrics"];
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
+  EXPECT_EQ(m["frames_blacked_out"].get<int>(), 40);  // 2 s of 20 Hz frames never reached the detector
+  EXPECT_LE(m["touchdown_err_m"].get<double>(), 0.25);
+}
+
 TEST(LandingMission, BadLandingConfigExitsTwo) {
   const auto dir = fresh_dir("landing_bad");
   RunResult r = run_swiftlet("sim landing --set platform.path=zigzag --out " + dir.string());
@@ -35,6 +66,9 @@ TEST(LandingMission, BadLandingConfigExitsTwo) {
   EXPECT_NE(r.output.find("platform.path"), std::string::npos) << r.output;
   r = run_swiftlet("sim landing --set tag_detector.decimate=2.5 --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run_swiftlet("sim landing --set fault.detection_gap_s=-1 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("fault.detection_gap_s"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -124,5 +124,29 @@ TEST(PlatformEkf, RejectsOutliersAndStaleDetections) {
   EXPECT_EQ(ekf.update(line(static_cast<double>(t + 50 * kMs) * 1e-9).p, t + 50 * kMs), PlatformEkf::Update::Accepted);
 }
 
+// A filter confidently on the wrong course rejects every true detection; a run of
+// reinit_after_rejections rejections restarts it from the detections.
+TEST(PlatformEkf, ARunOfRejectionsReinitializesOnTheDetections) {
+  PlatformEkf ekf;
+  int64_t t = 0;
+  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(static_cast<double>(t) * 1e-9).p, t);
+  ASSERT_TRUE(ekf.initialized());
+  // The pad is really 4 m to the side of where the filter believes (e.g. a wrong first fix).
+  const Eigen::Vector3d offset(0.0, 4.0, 0.0);
+  const int run = PlatformEkfParams{}.reinit_after_rejections;
+  for (int i = 1; i < run; ++i, t += 50 * kMs) {
+    EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t), PlatformEkf::Update::Rejected);
+  }
+  EXPECT_EQ(ekf.reinits(), 0u);
+  EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t), PlatformEkf::Update::Initializing);
+  EXPECT_EQ(ekf.reinits(), 1u);
+  for (int i = 0; i < 40; ++i) {
+    t += 50 * kMs;
+    ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t);
+  }
+  ASSERT_TRUE(ekf.initialized());
+  EXPECT_LT((ekf.predict(t).p_W - (line(static_cast<double>(t) * 1e-9).p + offset)).norm(), 0.1);
+}
+
 }  // namespace
 }  // namespace swiftlet::estimation

@@ -115,5 +115,68 @@ TEST(LandingPlanner, ClosedLoopChaseEndsAboveACirclingPlatform) {
   EXPECT_LT(replaced, 700);  // the end-point rule keeps many ticks on the executing plan (485 measured)
 }
 
+// The tilt limit keeps the pad in the down camera's view; when no candidate meets it (a pad
+// racing away), the planner still closes in, with the candidate that needs the least tilt.
+TEST(LandingPlanner, TiltLimitPrefersGentleCandidatesAndFallsBackToTheLeastTilt) {
+  AxisState3 from;
+  from.p = Eigen::Vector3d(0, 0, 4);
+  const auto target = [](double t) {
+    TargetState s;
+    s.p = Eigen::Vector3d(3.0 + 4.2 * t, 0.0, 2.0);
+    s.v = Eigen::Vector3d(4.2, 0.0, 0.0);
+    return s;
+  };
+  LandingPlannerParams p;
+  p.horizon_s = 4.0;
+  p.max_tilt_deg = 30.0;
+  const auto ok = LandingPlanner(p).plan(from, target);
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_TRUE(ok->within_tilt);
+  EXPECT_LE(ok->max_tilt_rad, 30.0 * M_PI / 180.0);
+  EXPECT_NEAR(ok->max_tilt_rad, max_tilt(ok->primitive), 1e-12);
+
+  p.max_tilt_deg = 2.0;  // nothing catches a 4.2 m/s pad within 4 s at 2 degrees
+  LandingPlanStats st;
+  const LandingPlanner strict(p);
+  const auto fallback = strict.plan(from, target, &st);
+  ASSERT_TRUE(fallback.has_value());
+  EXPECT_FALSE(fallback->within_tilt);
+  EXPECT_EQ(st.feasible, 0);
+  EXPECT_GT(st.rejected_tilt, 0);
+  EXPECT_EQ(st.rejected_tilt + st.rejected_inputs + st.rejected_ground, p.n_candidates);
+  for (int k = 0; k < p.n_candidates; ++k) {  // the least tilt among the input-feasible ones
+    AxisState3 to;
+    to.p = target(strict.duration(k)).p;
+    to.v = target(strict.duration(k)).v;
+    const MinJerkPrimitive prim(from, to, strict.duration(k));
+    if (check_inputs(prim, p.limits) != Feasibility::Feasible) continue;
+    EXPECT_GE(max_tilt(prim), fallback->max_tilt_rad - 1e-12) << k;
+  }
+}
+
+// Urgency shortens the chosen candidate (time weight) and stretches the horizon it samples.
+TEST(LandingPlanner, UrgencyWeighsTimeAndSetsTheHorizon) {
+  LandingPlannerParams p;
+  p.horizon_s = 5.0;
+  p.near_horizon_s = 2.0;
+  p.time_weight = 2000.0;
+  const LandingPlanner planner(p);
+  EXPECT_NEAR(planner.duration(p.n_candidates - 1, 1.0), 5.0, 1e-12);
+  EXPECT_NEAR(planner.duration(p.n_candidates - 1, 0.0), 2.0, 1e-12);
+  AxisState3 from;
+  from.p = Eigen::Vector3d(0, 0, 4);
+  const auto target = [](double t) {
+    TargetState s;
+    s.p = Eigen::Vector3d(6.0 + 2.0 * t, 0.0, 2.0);
+    s.v = Eigen::Vector3d(2.0, 0.0, 0.0);
+    return s;
+  };
+  const auto calm = planner.plan(from, target, nullptr, 0.0);
+  const auto urgent = planner.plan(from, target, nullptr, 1.0);
+  ASSERT_TRUE(calm && urgent);
+  EXPECT_NEAR(calm->primitive.duration_s(), 2.0, 1e-12);  // no time weight: the longest, gentlest
+  EXPECT_LT(urgent->primitive.duration_s(), 5.0);          // weighted: shorter than the horizon
+}
+
 }  // namespace
 }  // namespace swiftlet::planning
