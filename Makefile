@@ -2,7 +2,7 @@
 PRESET ?= release
 BUILD  := build/$(PRESET)
 JOBS   ?= 2
-MISSION ?= hover
+MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
@@ -40,11 +40,11 @@ campaign: build
 	  --vary "gap.roll_deg=45,gap.pitch_deg=0" --vary "gap.roll_deg=30,gap.pitch_deg=30" \
 	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m --min-success 0.95
 
-# Issue 05's sweep: 20 seeds for each platform path and speed (the 2 s detection-gap runs are
-# still to come).
+# Issue 05's sweep: 20 seeds (each seed also jitters the platform's start and heading) for each
+# platform path and speed, without and with a forced 2 s detection gap while tracking.
 campaign-landing: build
 	python3 tools/campaign.py landing --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-landing \
-	  $(foreach p,line circle figure8,$(foreach v,1.2 2.5 4.2,--vary "platform.path=$(p),platform.speed_mps=$(v)")) \
+	  $(foreach g,0 2,$(foreach p,line circle figure8,$(foreach v,1.2 2.5 4.2,--vary "platform.path=$(p),platform.speed_mps=$(v),fault.detection_gap_s=$(g)"))) \
 	  --metrics touchdown_err_m,time_to_land_s,detection_dropout_frac --min-success 0.95
 
 # PAMPC experiments (B.5.2), perception-aware vs baseline.

@@ -11,7 +11,7 @@ const msg::StateEstimate* TagDetectorTask::estimate_at(int64_t t_ns) const {
   const msg::StateEstimate* best = nullptr;
   for (size_t i = 0; i < history_size_; ++i) {
     const msg::StateEstimate& e = history_[i];
-    if (!e.valid || e.header.stamp_ns > t_ns) continue;
+    if (!e.valid || e.header.stamp_ns > t_ns || e.header.stamp_ns < t_ns - kMaxEstimateAge) continue;
     if (best == nullptr || e.header.stamp_ns > best->header.stamp_ns) best = &e;
   }
   return best;
@@ -48,6 +48,7 @@ void TagDetectorTask::step(const Tick& tick) {
   }
   frames_.release(frame.slot);
   const msg::StateEstimate* x = estimate_at(frame.header.stamp_ns);
+  if (best != nullptr && x == nullptr) ++stats_.no_estimate;
   if (best != nullptr && x != nullptr) {
     const perception::TagInWorld w = perception::tag_in_world(x->p_WB, x->q_WB, camera_.p_BC_m, camera_.R_BC(), best_pose);
     msg::TargetDetection out;

@@ -19,6 +19,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
 #include "core/task.hpp"
+#include "core/time.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "pipelines/perception/tag_pose.hpp"
 
@@ -30,6 +31,7 @@ class TagDetectorTask final : public Task {
     uint64_t frames = 0;
     uint64_t detections = 0;   // frames with a published pad position
     uint64_t rejected = 0;     // tags found whose pose failed (reprojection, geometry)
+    uint64_t no_estimate = 0;  // tags found with no vehicle estimate within kMaxEstimateAge of the capture
     Histogram detect_ns;       // detection + PnP per frame
   };
   TagDetectorTask(perception::TagDetector& detector, const perception::TagPoseParams& pose,
@@ -54,6 +56,9 @@ class TagDetectorTask final : public Task {
   std::vector<Channel<msg::TargetDetection>*> out_;
   const msg::StateEstimate* estimate_at(int64_t t_ns) const;
   static constexpr size_t kHistory = 32;  // 128 ms at 250 Hz: covers a frame period and detection time
+  // An estimate older than this at capture is not used: after a pause in frames the queue holds
+  // only old estimates (it drops the newest when full), and a pose seconds old puts the pad metres off.
+  static constexpr int64_t kMaxEstimateAge = 20 * kNsPerMs;
   std::array<msg::StateEstimate, kHistory> history_{};
   size_t history_next_ = 0;
   size_t history_size_ = 0;

@@ -160,14 +160,24 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       break;
     case msg::MissionMode::Track:
       if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.lost_s) {
-        // Lost: stop where the reference is and explore again from the nearest row end.
+        // Lost: first search at the exploration height where the platform's prediction puts it
+        // by the time the vehicle gets there, then resume the lawnmower from the nearest row end.
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
         executing_.reset();
+        matched_since_ns_ = -1;
+        search_ = here;
+        if (ekf_.initialized()) {
+          const Eigen::Vector3d now = ekf_.predict(t_ns).p_W;
+          const double lead_s = (now - here).head<2>().norm() / params_.explore_speed_mps;
+          const Eigen::Vector3d there = ekf_.predict(t_ns + static_cast<int64_t>(lead_s * 1e9)).p_W;
+          search_ = Eigen::Vector3d(there.x(), there.y(), explore_z_W_);
+        }
         ekf_.reset();
         last_detection_ns_ = -1;
-        matched_since_ns_ = -1;
-        next_wp_ = nearest_waypoint(here);
-        next_waypoint(here, t_ns);
+        const double T = std::max(1.5, (search_ - here).norm() / params_.explore_speed_mps);
+        ref_ = min_jerk_segment(here, search_, T, yaw_, t_ns);
+        segment_end_ns_ = t_ns + static_cast<int64_t>(T * 1e9);
+        next_wp_ = nearest_waypoint(search_);
         clock_.enter(msg::MissionMode::Explore, t_ns);
       } else {
         track(x, t_ns);

@@ -2,7 +2,8 @@
 // The `landing` mission's state machine (App. F.2.6, Fig. F.6), run by the 50 Hz mission task:
 //   Idle → Takeoff (min-jerk climb to the exploration height)
 //        → Explore (lawnmower over the known area at that height, F.2.6 "Exploration"; ends at the
-//          first detection of the pad)
+//          first detection of the pad; after losing it, first a search where the platform EKF
+//          predicts it)
 //        → Track (platform EKF, F.2.3, from the detections; the candidate planner of F.2.4 towards
 //          the predicted platform state track_height_m above the pad at 50 Hz; back to Explore if
 //          the pad is not seen for lost_s)
@@ -121,6 +122,7 @@ class LandingMission final : public Mission {
   double yaw_ = 0.0;
   double descent_z0_ = 0.0;  // height above the pad when the descent began
   double explore_z_W_ = 0.0;  // world height of the exploration rows
+  Eigen::Vector3d search_ = Eigen::Vector3d::Zero();  // where exploration resumes after a loss
   std::optional<planning::LandingCandidate> executing_;
   msg::RangeSample range_;
   msg::ReferenceSegment ref_;
