@@ -44,12 +44,15 @@ size_t LandingMission::nearest_waypoint(const Eigen::Vector3d& p) const {
 }
 
 // Rest-to-rest min-jerk to the next lawnmower waypoint (nearest first when (re)entering).
-void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
-  const Eigen::Vector3d& to = waypoints_[next_wp_];
-  // A rest-to-rest min-jerk segment peaks at 1.875x its mean speed.
+// Rest-to-rest min-jerk at the exploration speed (it peaks at 1.875x its mean speed).
+void LandingMission::fly_to(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int64_t t_ns) {
   const double T = std::max(1.5, (to - from).norm() / params_.explore_speed_mps);
   ref_ = min_jerk_segment(from, to, T, yaw_, t_ns);
   segment_end_ns_ = t_ns + static_cast<int64_t>(T * 1e9);
+}
+
+void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
+  fly_to(from, waypoints_[next_wp_], t_ns);
   next_wp_ = (next_wp_ + 1) % waypoints_.size();
 }
 
@@ -165,19 +168,17 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
         executing_.reset();
         matched_since_ns_ = -1;
-        search_ = here;
+        Eigen::Vector3d search = here;
         if (ekf_.initialized()) {
           const Eigen::Vector3d now = ekf_.predict(t_ns).p_W;
           const double lead_s = (now - here).head<2>().norm() / params_.explore_speed_mps;
           const Eigen::Vector3d there = ekf_.predict(t_ns + static_cast<int64_t>(lead_s * 1e9)).p_W;
-          search_ = Eigen::Vector3d(there.x(), there.y(), explore_z_W_);
+          search = Eigen::Vector3d(there.x(), there.y(), explore_z_W_);
         }
         ekf_.reset();
         last_detection_ns_ = -1;
-        const double T = std::max(1.5, (search_ - here).norm() / params_.explore_speed_mps);
-        ref_ = min_jerk_segment(here, search_, T, yaw_, t_ns);
-        segment_end_ns_ = t_ns + static_cast<int64_t>(T * 1e9);
-        next_wp_ = nearest_waypoint(search_);
+        fly_to(here, search, t_ns);
+        next_wp_ = nearest_waypoint(search);
         clock_.enter(msg::MissionMode::Explore, t_ns);
       } else {
         track(x, t_ns);

@@ -104,6 +104,7 @@ class LandingMission final : public Mission {
 
  private:
   size_t nearest_waypoint(const Eigen::Vector3d& p) const;
+  void fly_to(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int64_t t_ns);
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
   void track(const msg::StateEstimate& x, int64_t t_ns);
   double approach(const msg::StateEstimate& x, int64_t t_ns) const;
@@ -122,7 +123,6 @@ class LandingMission final : public Mission {
   double yaw_ = 0.0;
   double descent_z0_ = 0.0;  // height above the pad when the descent began
   double explore_z_W_ = 0.0;  // world height of the exploration rows
-  Eigen::Vector3d search_ = Eigen::Vector3d::Zero();  // where exploration resumes after a loss
   std::optional<planning::LandingCandidate> executing_;
   msg::RangeSample range_;
   msg::ReferenceSegment ref_;
