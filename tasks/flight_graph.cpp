@@ -36,16 +36,18 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
   if (est_tag != nullptr) est_out.push_back(est_tag);
   ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf}, std::move(est_out), imu_to_estimate_ns);
+  control::PositionControllerParams position = cfg.position_controller;
+  position.drag_per_mass_B = cfg.vehicle.drag_linear_Nspm / cfg.vehicle.total_mass_kg();
   if (cfg.controller.type == ControllerChoice::Type::Pampc) {
     pampc_ = std::make_unique<control::pampc::PampcRti>();
     control::pampc::PampcRtiParams mpc = cfg.mpc;
     mpc.model.p_BC_m = cfg.vehicle.camera.p_BC_m;  // the vehicle's camera is the MPC's camera (B.4)
     mpc.model.q_BC = cfg.vehicle.camera.q_BC_wxyz();
     if (!pampc_->init(mpc)) throw std::runtime_error("mpc: horizon does not match the compiled solver");
-    mpc_ = std::make_unique<MpcTask>(*pampc_, cfg.position_controller, s_to_ns(cfg.controller.deadline_ms * 1e-3),
+    mpc_ = std::make_unique<MpcTask>(*pampc_, position, s_to_ns(cfg.controller.deadline_ms * 1e-3),
                                      MpcTask::Inputs{est_ctrl, ref_ctrl}, cmd_rate, imu_to_command_ns);
   } else {
-    controller_ = std::make_unique<ControllerTask>(cfg.position_controller, ControllerTask::Inputs{est_ctrl, ref_ctrl},
+    controller_ = std::make_unique<ControllerTask>(position, ControllerTask::Inputs{est_ctrl, ref_ctrl},
                                                    cmd_rate, imu_to_command_ns);
   }
   MissionTask::Outputs mission_out{{&ref_ctrl}, {}};

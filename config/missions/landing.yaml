@@ -11,15 +11,17 @@ landing:
   area_hi_W: [6.0, 12.0, 0.0]
   lawnmower_spacing_m: 10.0
   track_height_m: 1.5
+  descent_speed_mps: 1.0    # the last, blind part of the descent is short: a turning pad drifts less
   planner:
     horizon_s: 5.0         # approaching: long candidates, urged on by the time weight
     near_horizon_s: 3.0    # above the pad
-    max_tilt_deg: 20.0
+    max_tilt_deg: 30.0      # the wide lens keeps the pad in view; a 4.2 m/s turn needs 17°
     time_weight: 2000.0
     limits:
       f_max_mps2: 15.0      # T/W 1.85 gives 18.1 m/s²; keep a margin for the controller
   platform_ekf:
-    sigma_omega_rw: 0.5     # the figure-eight flips its turn rate at the crossing
+    sigma_omega_rw: 0.1             # steady turns and lines
+    maneuver_sigma_omega_rw: 5.0    # the figure-eight flips its turn rate at the crossing (IMM)
 platform:                 # from (-12, 0) along +x: line; circle about (-12, 6); figure-eight lobes about (-12, ±6)
   path: line
   speed_mps: 1.2
@@ -28,6 +30,8 @@ platform:                 # from (-12, 0) along +x: line; circle about (-12, 6);
   heading_jitter_deg: 30.0
   heading_deg: 0.0
   radius_m: 6.0
+position_controller:
+  drag_feedforward: true    # 0.14 m of lag at 4.2 m/s without it
 imu:
   sigma_acc_noise: 0.02
   sigma_gyro_noise: 0.002

@@ -32,8 +32,12 @@ servo_omega_n: 200.0
 camera:                   # looking down (F.2.2); image top = vehicle front
   width_px: 752
   height_px: 480
-  fx_px: 320.0            # ~99° × 74° field of view
-  fy_px: 320.0
+  # A wide lens, ~115° × 90° field of view (mvBlueFOX with a ~2.5 mm lens): at 4.2 m/s the pad
+  # turns away faster than the vehicle can re-centre it, and the 74° vertical view of f = 320 px
+  # lost it (figure-eight at 4.2 m/s: 50 % -> 90+ % landed). The 1.2 m tag still spans 48 px from
+  # the 6 m exploration height (libapriltag at decimate 3 needs ~34 px).
+  fx_px: 240.0
+  fy_px: 240.0
   cx_px: 376.0
   cy_px: 240.0
   p_BC_m: [0.0, 0.0, -0.05]

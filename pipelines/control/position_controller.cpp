@@ -22,6 +22,8 @@ msg::RateThrustCommand position_control(const msg::StateEstimate& x,
   Eigen::Vector3d a_des = ref.a_W + p.k_p.cwiseProduct(ref.p_W - x.p_WB) +
                           p.k_v.cwiseProduct(ref.v_W - x.v_WB) +
                           Eigen::Vector3d(0.0, 0.0, kGravity);
+  const Eigen::Matrix3d R_WB = x.q_WB.normalized().toRotationMatrix();
+  if (p.drag_feedforward) a_des += R_WB * p.drag_per_mass_B.cwiseProduct(R_WB.transpose() * ref.v_W);
   // Tilt limit: keep the vertical demand (never below c_min: the thrust must point up), shrink
   // the horizontal one; altitude is what keeps the vehicle out of the ground.
   a_des.z() = std::max(a_des.z(), p.c_min_mps2);
@@ -29,7 +31,6 @@ msg::RateThrustCommand position_control(const msg::StateEstimate& x,
   const double a_xy_max = a_des.z() * std::tan(p.max_tilt_rad);
   if (a_xy > a_xy_max) a_des.head<2>() *= a_xy_max / a_xy;
 
-  const Eigen::Matrix3d R_WB = x.q_WB.normalized().toRotationMatrix();
   const double a_norm = a_des.norm();
   const Eigen::Vector3d z_des = a_des / a_norm;
   // Thrust projected on the current thrust axis: no thrust is wasted while the attitude catches up.

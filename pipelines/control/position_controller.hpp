@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Flatness-based position controller (DESIGN §8, thesis refs [41,44,110]), 100 Hz: state estimate
 // and flat-output reference in, mass-normalized collective thrust and body rates out for the rate
-// loop. a_des = a_ref + K_p e_p + K_v e_v - g (tilt limited), thrust direction and yaw give the
+// loop. a_des = a_ref + K_p e_p + K_v e_v - g (+ drag, below; tilt limited), thrust direction and yaw give the
 // desired attitude; body rates = tilt-prioritized attitude-error feedback + jerk feed-forward.
 #pragma once
 #include <Eigen/Core>
@@ -21,6 +21,11 @@ struct PositionControllerParams {
   double c_max_mps2 = 25.0;  // 4 x 4 N on 0.58 kg is 27.6 m/s²; keep some torque authority
   double max_tilt_rad = 0.8;
   double max_rate_radps = 8.0;
+  // Linear body drag as feed-forward, a_des += R_WB D R_WB^T v_ref with D = drag_linear / mass
+  // (the rotor-drag term of Faessler et al. 2018): without it the vehicle lags a moving reference
+  // by D v / k_p (landing_1kg at 4.2 m/s: 0.14 m, more than half the touch-down tolerance).
+  bool drag_feedforward = false;
+  Eigen::Vector3d drag_per_mass_B = Eigen::Vector3d::Zero();  // D, 1/s: from the vehicle, not a key
 
   template <class V> void visit(V& v) {
     v.num("k_p", k_p, 0.0, 100.0, "position error gain per world axis, 1/s^2");
@@ -32,6 +37,7 @@ struct PositionControllerParams {
     v.num("max_tilt_rad", max_tilt_rad, 0.05, 1.5, "maximum commanded tilt from vertical, rad");
     v.num("max_rate_radps", max_rate_radps, 0.1, 50.0,
           "maximum commanded roll/pitch rate magnitude and yaw rate, rad/s");
+    v.flag("drag_feedforward", drag_feedforward, "compensate the vehicle's linear drag along the reference velocity");
   }
 };
 

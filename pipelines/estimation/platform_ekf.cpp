@@ -49,21 +49,60 @@ PlatformEkf::State PlatformEkf::propagate(const State& x, double dt, Cov* F) {
   return y;
 }
 
-void PlatformEkf::predict_to(int64_t t_ns) {
-  double remaining = static_cast<double>(t_ns - t_ns_) * kNsToS;
+PlatformEkf::PlatformEkf(const PlatformEkfParams& params) : params_(params) {
+  models_ = params.maneuver_sigma_omega_rw > 0.0 ? 2 : 1;
+  model_[0].sigma_omega_rw = params.sigma_omega_rw;
+  model_[1].sigma_omega_rw = params.maneuver_sigma_omega_rw;
+}
+
+void PlatformEkf::predict_model(Model& m, double dt_s, const PlatformEkfParams& params) {
+  double remaining = dt_s;
   while (remaining > 0.0) {
-    const double dt = std::min(remaining, params_.max_step_s);
+    const double dt = std::min(remaining, params.max_step_s);
     Cov F;
-    x_ = propagate(x_, dt, &F);
+    m.x = propagate(m.x, dt, &F);
     // Continuous white noise on v_t' and omega' (and p_z), discretized to first order.
     Cov Q = Cov::Zero();
-    Q(2, 2) = params_.sigma_pz_rw * params_.sigma_pz_rw * dt;
-    Q(4, 4) = params_.sigma_accel_mps2 * params_.sigma_accel_mps2 * dt;
-    Q(5, 5) = params_.sigma_omega_rw * params_.sigma_omega_rw * dt;
-    P_ = F * P_ * F.transpose() + Q;
+    Q(2, 2) = params.sigma_pz_rw * params.sigma_pz_rw * dt;
+    Q(4, 4) = params.sigma_accel_mps2 * params.sigma_accel_mps2 * dt;
+    Q(5, 5) = m.sigma_omega_rw * m.sigma_omega_rw * dt;
+    m.P = F * m.P * F.transpose() + Q;
     remaining -= dt;
   }
-  t_ns_ = t_ns;
+}
+
+// IMM interaction over an interval of dt_s: the two-state Markov chain's transition
+// probabilities for that interval, each model restarted from the mixture of both weighted by
+// the probability that it came from each; mu_ becomes the predicted model probabilities.
+void PlatformEkf::mix(double dt_s) {
+  if (models_ == 1) return;
+  const double p_enter = 1.0 - std::exp(-params_.maneuver_rate_hz * dt_s);
+  const double p_leave = 1.0 - std::exp(-dt_s / params_.maneuver_duration_s);
+  const double pi[2][2] = {{1.0 - p_enter, p_enter}, {p_leave, 1.0 - p_leave}};
+  Model mixed[2] = {model_[0], model_[1]};
+  double c[2];
+  for (int j = 0; j < 2; ++j) {
+    c[j] = pi[0][j] * mu_[0] + pi[1][j] * mu_[1];
+    const double w0 = pi[0][j] * mu_[0] / c[j], w1 = 1.0 - w0;
+    mixed[j].x = w0 * model_[0].x + w1 * model_[1].x;
+    const State d0 = model_[0].x - mixed[j].x, d1 = model_[1].x - mixed[j].x;
+    mixed[j].P = w0 * (model_[0].P + d0 * d0.transpose()) + w1 * (model_[1].P + d1 * d1.transpose());
+  }
+  model_[0] = mixed[0];
+  model_[1] = mixed[1];
+  mu_[0] = c[0];
+  mu_[1] = c[1];
+}
+
+void PlatformEkf::combine() {
+  if (models_ == 1) {
+    x_ = model_[0].x;
+    P_ = model_[0].P;
+    return;
+  }
+  x_ = mu_[0] * model_[0].x + mu_[1] * model_[1].x;
+  const State d0 = model_[0].x - x_, d1 = model_[1].x - x_;
+  P_ = mu_[0] * (model_[0].P + d0 * d0.transpose()) + mu_[1] * (model_[1].P + d1 * d1.transpose());
 }
 
 PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns) {
@@ -77,17 +116,26 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
     }
     if (since_first < params_.init_baseline_s) return Update::Initializing;
     const Eigen::Vector3d d = z_W - first_z_;
-    x_.setZero();
-    x_.head<3>() = z_W;
+    State x = State::Zero();
+    x.head<3>() = z_W;
     const double speed = d.head<2>().norm() / since_first;
-    x_(3) = speed > 1e-3 ? std::atan2(d.y(), d.x()) : 0.0;
-    x_(4) = speed;
-    P_.setZero();
+    x(3) = speed > 1e-3 ? std::atan2(d.y(), d.x()) : 0.0;
+    x(4) = speed;
+    Cov P = Cov::Zero();
     const double sz2 = params_.sigma_z_m * params_.sigma_z_m;
-    P_(0, 0) = P_(1, 1) = P_(2, 2) = sz2;
-    P_(3, 3) = params_.init_sigma_theta_rad * params_.init_sigma_theta_rad;
-    P_(4, 4) = params_.init_sigma_v_mps * params_.init_sigma_v_mps;
-    P_(5, 5) = params_.init_sigma_omega_radps * params_.init_sigma_omega_radps;
+    P(0, 0) = P(1, 1) = P(2, 2) = sz2;
+    P(3, 3) = params_.init_sigma_theta_rad * params_.init_sigma_theta_rad;
+    P(4, 4) = params_.init_sigma_v_mps * params_.init_sigma_v_mps;
+    P(5, 5) = params_.init_sigma_omega_radps * params_.init_sigma_omega_radps;
+    for (Model& m : model_) {
+      m.x = x;
+      m.P = P;
+    }
+    // The chain's stationary split: rate x duration in the manoeuvre model per unit steady time.
+    const double r = params_.maneuver_rate_hz * params_.maneuver_duration_s;
+    mu_[0] = models_ == 2 ? 1.0 / (1.0 + r) : 1.0;
+    mu_[1] = 1.0 - mu_[0];
+    combine();
     t_ns_ = t_ns;
     initialized_ = true;
     have_first_ = false;
@@ -95,14 +143,26 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
     return Update::Initialized;
   }
   if (t_ns < t_ns_) return Update::Stale;
-  predict_to(t_ns);
-  Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
-  H.leftCols<3>().setIdentity();
-  const Eigen::Vector3d r = z_W - x_.head<3>();
-  Eigen::Matrix3d S = P_.topLeftCorner<3, 3>();
-  S.diagonal().array() += params_.sigma_z_m * params_.sigma_z_m;
-  const Eigen::Matrix3d S_inv = S.inverse();
-  if (r.dot(S_inv * r) > params_.gate_chi2) {
+  const double dt_s = static_cast<double>(t_ns - t_ns_) * kNsToS;
+  mix(dt_s);
+  t_ns_ = t_ns;
+  const double R = params_.sigma_z_m * params_.sigma_z_m;
+  Eigen::Vector3d r[2];
+  Eigen::Matrix3d S_inv[2];
+  double nis[2], log_l[2];
+  bool gated_in = false;
+  for (int j = 0; j < models_; ++j) {
+    predict_model(model_[j], dt_s, params_);
+    r[j] = z_W - model_[j].x.head<3>();
+    Eigen::Matrix3d S = model_[j].P.topLeftCorner<3, 3>();
+    S.diagonal().array() += R;
+    S_inv[j] = S.inverse();
+    nis[j] = r[j].dot(S_inv[j] * r[j]);
+    log_l[j] = -0.5 * (nis[j] + std::log(S.determinant()));
+    gated_in = gated_in || nis[j] <= params_.gate_chi2;
+  }
+  if (!gated_in) {
+    combine();
     ++rejected_;
     // A run of rejections means the filter, not the detector, is wrong (a confident state on the
     // wrong course rejects every true detection forever): start again from this detection.
@@ -114,11 +174,24 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
     return Update::Rejected;
   }
   rejected_run_ = 0;
-  const Eigen::Matrix<double, kN, 3> K = P_.leftCols<3>() * S_inv;
-  x_ += K * r;
-  // Joseph form keeps P symmetric positive definite.
-  const Cov I_KH = Cov::Identity() - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * (params_.sigma_z_m * params_.sigma_z_m) * K.transpose();
+  Eigen::Matrix<double, 3, kN> H = Eigen::Matrix<double, 3, kN>::Zero();
+  H.leftCols<3>().setIdentity();
+  for (int j = 0; j < models_; ++j) {
+    Model& m = model_[j];
+    const Eigen::Matrix<double, kN, 3> K = m.P.leftCols<3>() * S_inv[j];
+    m.x += K * r[j];
+    // Joseph form keeps P symmetric positive definite.
+    const Cov I_KH = Cov::Identity() - K * H;
+    m.P = I_KH * m.P * I_KH.transpose() + K * R * K.transpose();
+  }
+  if (models_ == 2) {
+    // Model probabilities from the detection's likelihood under each (log domain: S is small).
+    const double l_max = std::max(log_l[0], log_l[1]);
+    const double w0 = mu_[0] * std::exp(log_l[0] - l_max), w1 = mu_[1] * std::exp(log_l[1] - l_max);
+    mu_[0] = w0 / (w0 + w1);
+    mu_[1] = 1.0 - mu_[0];
+  }
+  combine();
   return Update::Accepted;
 }
 

@@ -6,6 +6,15 @@
 // a turn rate lets one filter predict straight lines (omega -> 0), circles and figure-eights.
 // With sigma_omega_rw = 0 and init_sigma_omega = 0 it is exactly F.2 with u_1 = 0.
 // Measurements: platform positions in W from tag detection (F.2.2), stamped at capture time (F.3).
+//
+// Turn-rate changes (the figure-eight's flip from +v/r to -v/r at its crossing) are what a
+// random-walk turn rate follows worst: a density low enough for a steady circle adapts over
+// ~0.5 s, while at 4.2 m/s the pad leaves a down camera's view at 1.5 m in about that time. So
+// the filter is an interacting multiple model (IMM, Blom & Bar-Shalom 1988) of two copies of this
+// model: "steady" with sigma_omega_rw and "manoeuvre" with maneuver_sigma_omega_rw, mixed and
+// weighted by their detection likelihoods, switching as a Markov chain (maneuver_rate_hz,
+// maneuver_duration_s). A flip raises the manoeuvre model's weight within a few detections,
+// which lets the turn rate jump. maneuver_sigma_omega_rw = 0 is the single EKF.
 // The state is initialized from two detections init_baseline_s apart (position, heading and
 // speed from their difference) because theta is unobservable while v_t is zero. Missing
 // detections only let the covariance grow (F.4.5). Fixed-size; nothing allocates.
@@ -29,6 +38,9 @@ struct PlatformEkfParams {
   double gate_chi2 = 16.3;            // chi²(3) 99.9 %
   double max_step_s = 0.01;           // propagation sub-step
   int reinit_after_rejections = 5;    // this many gated detections in a row re-initialize
+  double maneuver_sigma_omega_rw = 0.0;  // IMM manoeuvre model's turn-rate density; 0 = no IMM
+  double maneuver_rate_hz = 0.2;      // steady -> manoeuvre switching rate
+  double maneuver_duration_s = 0.5;   // mean time in the manoeuvre model
 
   template <class V> void visit(V& v) {
     v.num("sigma_z_m", sigma_z_m, 1e-4, 10.0, "detection position noise per axis, m");
@@ -44,6 +56,10 @@ struct PlatformEkfParams {
     v.num("max_step_s", max_step_s, 1e-4, 1.0, "longest propagation sub-step, s");
     v.num("reinit_after_rejections", reinit_after_rejections, 1, 1000000,
           "consecutive gated detections that restart the filter from the newest one");
+    v.num("maneuver_sigma_omega_rw", maneuver_sigma_omega_rw, 0.0, 1000.0,
+          "IMM manoeuvre model's turn-rate random walk density (0: single EKF)");
+    v.num("maneuver_rate_hz", maneuver_rate_hz, 1e-6, 100.0, "IMM steady-to-manoeuvre switching rate, 1/s");
+    v.num("maneuver_duration_s", maneuver_duration_s, 1e-3, 100.0, "IMM mean manoeuvre duration, s");
   }
 };
 
@@ -62,7 +78,7 @@ class PlatformEkf {
   using Cov = Eigen::Matrix<double, kN, kN>;
   enum class Update { Initializing, Initialized, Accepted, Rejected, Stale };
 
-  explicit PlatformEkf(const PlatformEkfParams& params = {}) : params_(params) {}
+  explicit PlatformEkf(const PlatformEkfParams& params = {});
   void reset() {
     initialized_ = false;
     have_first_ = false;
@@ -75,8 +91,11 @@ class PlatformEkf {
 
   bool initialized() const { return initialized_; }
   int64_t time_ns() const { return t_ns_; }
+  // The IMM's combined estimate (the single EKF's without a manoeuvre model).
   const State& state() const { return x_; }
   const Cov& covariance() const { return P_; }
+  // Weight of the manoeuvre model, 0 without one.
+  double maneuver_probability() const { return models_ == 2 ? mu_[1] : 0.0; }
   uint64_t rejected() const { return rejected_; }
   uint64_t reinits() const { return reinits_; }
 
@@ -84,8 +103,18 @@ class PlatformEkf {
   static State propagate(const State& x, double dt, Cov* F = nullptr);
 
  private:
-  void predict_to(int64_t t_ns);
+  struct Model {
+    State x = State::Zero();
+    Cov P = Cov::Zero();
+    double sigma_omega_rw = 0.0;
+  };
+  static void predict_model(Model& m, double dt_s, const PlatformEkfParams& params);
+  void mix(double dt_s);
+  void combine();
   PlatformEkfParams params_;
+  int models_ = 1;
+  Model model_[2];
+  double mu_[2] = {1.0, 0.0};
   bool initialized_ = false;
   bool have_first_ = false;
   Eigen::Vector3d first_z_ = Eigen::Vector3d::Zero();

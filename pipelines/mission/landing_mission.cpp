@@ -95,7 +95,8 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   const estimation::PlatformPrediction now = ekf_.predict(t_ns);
   const bool above = (x.p_WB.head<2>() - now.p_W.head<2>()).norm() < params_.land_xy_tol_m &&
                      x.p_WB.z() - now.p_W.z() < params_.track_height_m + 0.5;
-  const bool matched = (x.v_WB.head<2>() - now.v_W.head<2>()).norm() < params_.land_vel_tol_mps;
+  const bool matched = (x.v_WB.head<2>() - now.v_W.head<2>()).norm() < params_.land_vel_tol_mps &&
+                       ekf_.maneuver_probability() <= params_.land_max_maneuver_prob;
   if (above && matched) {
     if (matched_since_ns_ < 0) matched_since_ns_ = t_ns;
     if (static_cast<double>(t_ns - matched_since_ns_) * 1e-9 >= params_.land_hold_s) {
@@ -186,11 +187,21 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       break;
     case msg::MissionMode::Land: {
       const double unseen_s = static_cast<double>(t_ns - last_detection_ns_) * 1e-9;
-      const double above_pad_m = x.p_WB.z() - ekf_.predict(t_ns).p_W.z();
-      const bool off_pad = range_.valid && range_.range_m > above_pad_m + params_.off_pad_range_m;
-      if ((unseen_s > params_.land_lost_s && above_pad_m > params_.blind_height_m) || off_pad) {
-        // The pad has not been seen for too long to trust its prediction, or the rangefinder
-        // says it is not below: climb back and track.
+      const estimation::PlatformPrediction pad = ekf_.predict(t_ns);
+      const double above_pad_m = x.p_WB.z() - pad.p_W.z();
+      bool off_pad = false;
+      if (range_.valid) {
+        const Eigen::Vector3d hit_W = x.p_WB - range_.range_m * (x.q_WB * Eigen::Vector3d::UnitZ());
+        // A tilted vehicle's beam legitimately reaches past the pad's edge from high up; judge it
+        // only while it lands near the vehicle's own footprint.
+        const bool beam_below = (hit_W.head<2>() - x.p_WB.head<2>()).norm() < params_.off_pad_beam_offset_m;
+        // The beam reached below the pad's surface (tilt-corrected: its hit point's height).
+        off_pad = beam_below && hit_W.z() < pad.p_W.z() - params_.off_pad_range_m;
+      }
+      const bool turning = ekf_.maneuver_probability() > params_.land_max_maneuver_prob;
+      if (((unseen_s > params_.land_lost_s || turning) && above_pad_m > params_.blind_height_m) || off_pad) {
+        // The pad has not been seen for too long to trust its prediction, it has started to
+        // manoeuvre, or the rangefinder says it is not below: climb back and track.
         executing_.reset();
         matched_since_ns_ = -1;
         clock_.enter(msg::MissionMode::Track, t_ns);
@@ -198,10 +209,8 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         break;
       }
       descend(t_ns);
-      const estimation::PlatformPrediction p = ekf_.predict(t_ns);
       // The rangefinder decides (F.2.6); without a valid reading, the estimate above the pad.
-      const bool low = range_.valid ? range_.range_m < params_.touchdown_range_m
-                                    : x.p_WB.z() - p.p_W.z() < params_.touchdown_range_m;
+      const bool low = range_.valid ? range_.range_m < params_.touchdown_range_m : above_pad_m < params_.touchdown_range_m;
       if (low) {
         ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
         clock_.enter(msg::MissionMode::Landed, t_ns);

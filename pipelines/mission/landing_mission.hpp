@@ -9,7 +9,8 @@
 //          the pad is not seen for lost_s)
 //        → Land (above the pad with matched velocity for land_hold_s: descend at a fixed speed
 //          while following the pad's predicted motion in x, y; back to Track if the pad has not
-//          been seen for land_lost_s while still above blind_height_m)
+//          been seen for land_lost_s, or the platform EKF sees it manoeuvre, while still above
+//          blind_height_m)
 //        → Landed (motors off once the rangefinder reads below touchdown_range_m).
 #pragma once
 #include <cstdint>
@@ -53,6 +54,13 @@ struct LandingMissionParams {
   // A rangefinder reading this much longer than the estimated height above the pad means the
   // beam misses the pad (it sees the ground beside it): the descent is aborted, not finished.
   double off_pad_range_m = 0.1;
+  // … judged only while the beam's hit point (along -z_B from the estimated pose) is this close,
+  // horizontally, to the vehicle: from high up, a tilted beam legitimately reaches past the edge.
+  double off_pad_beam_offset_m = 0.5;
+  // A pad that starts to turn differently (the platform IMM's manoeuvre probability above this)
+  // moves away from its prediction faster than the descent can follow: do not start the descent,
+  // and abort it above blind_height_m. 1 disables the check.
+  double land_max_maneuver_prob = 0.5;
   planning::LandingPlannerParams planner;
   estimation::PlatformEkfParams platform_ekf;
 
@@ -82,6 +90,10 @@ struct LandingMissionParams {
           "height above the pad below which the descent continues without detections, m");
     v.num("off_pad_range_m", off_pad_range_m, 0.0, 10.0,
           "range beyond the estimated height above the pad that aborts the descent (beam on the ground), m");
+    v.num("off_pad_beam_offset_m", off_pad_beam_offset_m, 0.0, 10.0,
+          "the off-pad range check applies while the beam hits this close to below the vehicle, m");
+    v.num("land_max_maneuver_prob", land_max_maneuver_prob, 0.0, 1.0,
+          "platform manoeuvre probability above which the descent is not started or is aborted");
     v.section("planner", planner);
     v.section("platform_ekf", platform_ekf);
   }
