@@ -30,8 +30,10 @@ LandingMission::LandingMission(const LandingMissionParams& params)
 
 void LandingMission::on_detection(const msg::TargetDetection& d) {
   const auto u = ekf_.update(d.p_W, d.header.stamp_ns);
-  if (u != estimation::PlatformEkf::Update::Rejected && u != estimation::PlatformEkf::Update::Stale) {
-    last_detection_ns_ = std::max(last_detection_ns_, d.header.stamp_ns);
+  if (u != estimation::PlatformEkf::Update::Rejected && u != estimation::PlatformEkf::Update::Stale &&
+      d.header.stamp_ns >= last_detection_ns_) {
+    last_detection_ns_ = d.header.stamp_ns;
+    last_detection_W_ = d.p_W;
   }
 }
 
@@ -68,7 +70,14 @@ double LandingMission::approach(const msg::StateEstimate& x, int64_t t_ns) const
 }
 
 void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
-  if (!ekf_.initialized()) return;  // first detection only: keep the current reference
+  if (!ekf_.initialized()) {
+    // A first sighting (the platform EKF needs two): head for it at the exploration height
+    // instead of flying on along the exploration row — a wide lens sees the pad 10 m off.
+    const Eigen::Vector3d there(last_detection_W_.x(), last_detection_W_.y(), explore_z_W_);
+    const Eigen::Vector3d heading_to = msg::sample(ref_, segment_end_ns_).p_W;
+    if ((heading_to - there).head<2>().norm() > 1.0) fly_to(msg::sample(ref_, t_ns).p_W, there, t_ns);
+    return;
+  }
   const double far = approach(x, t_ns);
   const double high = std::max(explore_z_W_ - ekf_.predict(t_ns).p_W.z(), params_.track_height_m);
   const double h = params_.track_height_m + far * (high - params_.track_height_m);
@@ -169,7 +178,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
         executing_.reset();
         matched_since_ns_ = -1;
-        Eigen::Vector3d search = here;
+        Eigen::Vector3d search(last_detection_W_.x(), last_detection_W_.y(), explore_z_W_);
         if (ekf_.initialized()) {
           const Eigen::Vector3d now = ekf_.predict(t_ns).p_W;
           const double lead_s = (now - here).head<2>().norm() / params_.explore_speed_mps;

@@ -130,6 +130,7 @@ class LandingMission final : public Mission {
   ModeClock clock_;
   IdleGate idle_;
   int64_t last_detection_ns_ = -1;
+  Eigen::Vector3d last_detection_W_ = Eigen::Vector3d::Zero();  // the pad where it was last seen
   int64_t matched_since_ns_ = -1;
   int64_t segment_end_ns_ = 0;
   double yaw_ = 0.0;
