@@ -90,6 +90,14 @@ int swiftlet_main(int argc, char** argv) {
                               "bit errors corrected when decoding: 0..2 (default " +
                                   std::to_string(tag_defaults.max_hamming) + ")");
   detect_tag_cmd->add_flag("--json", detect_tag.json, "one JSON object per image and line");
+  DetectGapArgs detect_gap;
+  CLI::App* detect_gap_cmd = detect_cmd->add_subcommand("gap", "gap pattern detection and pose (flight defaults)");
+  detect_gap_cmd->add_option("images", detect_gap.images, "image files of the camera (read as grayscale)")->required();
+  detect_gap_cmd->add_option("--camera", detect_gap.camera_file,
+                             "YAML with a 'camera:' section as in config/vehicles/*.yaml (optional 'gap:', "
+                             "'gap_detector:')")
+      ->required();
+  detect_gap_cmd->add_flag("--json", detect_gap.json, "one JSON object per image and line");
 
   try {
     app.parse(argc, argv);
@@ -108,6 +116,7 @@ int swiftlet_main(int argc, char** argv) {
     if (replay_cmd->parsed()) rc = run_replay(replay_log, replay_out, replay_sets);
     if (report_cmd->parsed()) rc = run_report(report_dir);
     if (detect_tag_cmd->parsed()) rc = run_detect_tag(detect_tag);
+    if (detect_gap_cmd->parsed()) rc = run_detect_gap(detect_gap);
   } catch (const std::exception& e) {
     // Start-up failures (a model that cannot be built from valid-looking parameters) end here.
     std::cerr << "swiftlet: error: " << e.what() << "\n";

@@ -36,6 +36,15 @@ struct DetectTagArgs {
 };
 int run_detect_tag(const DetectTagArgs& args);
 
+// `swiftlet detect gap`: camera_file holds a `camera:` section (as in config/vehicles/*.yaml) and
+// optionally `gap:` (the pattern, msg::GapDescription) and `gap_detector:` (GapDetectorParams).
+struct DetectGapArgs {
+  std::vector<std::string> images;
+  std::string camera_file;
+  bool json = false;
+};
+int run_detect_gap(const DetectGapArgs& args);
+
 // Prints "swiftlet: error: MESSAGE" and returns kExitBadInput.
 int bad_input(const std::string& message);
 // Where config/ and tools/ live (env SWIFTLET_CONFIG_DIR / SWIFTLET_TOOLS_DIR override the

@@ -1,4 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
+// `swiftlet detect gap IMAGE... --camera FILE.yaml`: the flight gap detector (GapDetectorParams
+// defaults unless FILE has a `gap_detector:` section) with FILE's camera and pattern (`gap:`,
+// defaults otherwise). Each image is searched whole (no tracking between files). Per image a
+// table, or with --json one line:
+//   {"file": "a.png", "detections": [{"corners": [[x,y] x 8], "p_CG_m": [x,y,z],
+//    "q_CG_wxyz": [w,x,y,z], "reproj_err_px": e, "edge_points": n}]}
+// corners in msg::GapDescription::pattern_corners_G() order (outer 4, inner 4), OpenCV pixels;
+// the pose of the gap frame G in the camera frame C (pipelines/perception/gap_detector.hpp).
+//
 // `swiftlet detect tag IMAGE...`: the flight tag detector (same TagDetectorParams defaults) on
 // image files, so users can check their own pads and cameras offline. Options are validated by
 // the same Params loader as the YAML (one message naming the option). Output per image, in
@@ -17,6 +26,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/param_loader.hpp"
+#include "core/msg/camera.hpp"
+#include "core/msg/gap_description.hpp"
+#include "pipelines/perception/gap_detector.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "tasks/commands.hpp"
 
@@ -62,7 +74,115 @@ void print_table(const std::string& file, const perception::TagDetection* d, int
   }
 }
 
+// What `--camera FILE` may hold.
+struct DetectGapFile {
+  msg::CameraDescription camera;
+  msg::GapDescription gap;
+  perception::GapDetectorParams gap_detector;
+  template <class V> void visit(V& v) {
+    v.section("camera", camera);
+    v.section("gap", gap);
+    v.section("gap_detector", gap_detector);
+  }
+};
+
+nlohmann::ordered_json to_json(const std::string& file, const perception::GapDetection* d) {
+  nlohmann::ordered_json out;
+  out["file"] = file;
+  out["detections"] = nlohmann::ordered_json::array();
+  if (d == nullptr) return out;
+  nlohmann::ordered_json j;
+  j["corners"] = nlohmann::ordered_json::array();
+  for (const auto& c : d->corners_px) j["corners"].push_back({px(c.x()), px(c.y())});
+  const Eigen::Vector3d p = d->T_CG.translation();
+  const Eigen::Quaterniond q(d->T_CG.linear());
+  // 0.1 mm and 1e-6: the detector's own accuracy is far coarser.
+  const auto mm = [](double v) { return std::round(v * 1e4) / 1e4; };
+  const auto unit = [](double v) { return std::round(v * 1e6) / 1e6; };
+  j["p_CG_m"] = {mm(p.x()), mm(p.y()), mm(p.z())};
+  j["q_CG_wxyz"] = {unit(q.w()), unit(q.x()), unit(q.y()), unit(q.z())};
+  j["reproj_err_px"] = px(d->reproj_err_px);
+  j["edge_points"] = d->edge_points_used;
+  out["detections"].push_back(j);
+  return out;
+}
+
+void print_table(const std::string& file, const perception::GapDetection* d) {
+  if (d == nullptr) {
+    std::printf("%s: no gap\n", file.c_str());
+    return;
+  }
+  const Eigen::Vector3d p = d->T_CG.translation();
+  const Eigen::Quaterniond q(d->T_CG.linear());
+  std::printf("%s: gap, reprojection error %.3f px, %d edge points\n", file.c_str(), d->reproj_err_px,
+              d->edge_points_used);
+  std::printf("  p_CG (m)      %9.4f %9.4f %9.4f\n", p.x(), p.y(), p.z());
+  std::printf("  q_CG (wxyz)   %9.6f %9.6f %9.6f %9.6f\n", q.w(), q.x(), q.y(), q.z());
+  std::printf("  outer corners");
+  for (size_t k = 0; k < 4; ++k) std::printf(" (%.2f %.2f)", d->corners_px[k].x(), d->corners_px[k].y());
+  std::printf("\n  inner corners");
+  for (size_t k = 4; k < 8; ++k) std::printf(" (%.2f %.2f)", d->corners_px[k].x(), d->corners_px[k].y());
+  std::printf("\n");
+}
+
+bool check_images(const std::vector<std::string>& images, int& rc) {
+  namespace fs = std::filesystem;
+  for (const auto& file : images) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      rc = bad_input(file + ": no such image file");
+      return false;
+    }
+    if (!cv::haveImageReader(file)) {
+      rc = bad_input(file + ": not an image format OpenCV can read");
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+int run_detect_gap(const DetectGapArgs& args) {
+  YAML::Node root;
+  std::string err;
+  if (!load_yaml_file(args.camera_file, root, err)) return bad_input(err);
+  if (!root.IsMap() || !root["camera"]) {
+    return bad_input(args.camera_file + ": expected a 'camera:' section (as in config/vehicles/*.yaml)");
+  }
+  DetectGapFile cfg;
+  std::vector<std::string> errors;
+  read_params(root, ParamOrigins{args.camera_file, {}}, cfg, errors);
+  if (!errors.empty()) return bad_input(errors.front());
+  std::string key, what;
+  if (!msg::check_gap_description(cfg.gap, key, what)) {
+    return bad_input(args.camera_file + ": key 'gap." + key + "': " + what);
+  }
+  int rc = kExitOk;
+  if (!check_images(args.images, rc)) return rc;
+
+  perception::GapDetector detector(cfg.gap_detector, cfg.camera, cfg.gap);
+  for (const auto& file : args.images) {
+    const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);
+    if (image.empty() || image.type() != CV_8UC1) return bad_input(file + ": cannot decode the image");
+    if (image.cols != cfg.camera.width_px || image.rows != cfg.camera.height_px) {
+      return bad_input(file + ": " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                       " image, but the camera in " + args.camera_file + " is " + std::to_string(cfg.camera.width_px) +
+                       "x" + std::to_string(cfg.camera.height_px));
+    }
+    const perception::GrayImageView view{image.cols, image.rows, static_cast<int>(image.step[0]), image.data};
+    detector.reset();
+    perception::GapDetection det;
+    const bool found = detector.detect(view, det);
+    if (args.json) {
+      std::cout << to_json(file, found ? &det : nullptr).dump() << "\n";
+    } else {
+      print_table(file, found ? &det : nullptr);
+    }
+    std::cout.flush();
+  }
+  return kExitOk;
+}
 
 int run_detect_tag(const DetectTagArgs& args) {
   namespace fs = std::filesystem;

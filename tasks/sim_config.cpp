@@ -39,6 +39,10 @@ void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::ve
     errors.push_back(origins.where("darkness.corner_m") +
                      ": key 'darkness.corner_m': turns must fit the sides (at most half the shorter side)");
   }
+  std::string key, what;
+  if (!msg::check_gap_description(cfg.gap, key, what)) {
+    errors.push_back(origins.where("gap." + key) + ": key 'gap." + key + "': " + what);
+  }
   if (cfg.plant.step_s != 1e-3) {
     errors.push_back(origins.where("plant.step_s") +
                      ": key 'plant.step_s': must be 0.001 (the plant task runs on the 1 kHz base tick)");

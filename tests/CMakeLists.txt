@@ -26,7 +26,7 @@ swiftlet_test(estimation unit/estimation swiftlet_estimation)
 swiftlet_test(planning unit/planning swiftlet_planning swiftlet_mission)
 swiftlet_test(sim unit/sim swiftlet_sim swiftlet_control)
 swiftlet_test(tasks unit/tasks swiftlet_tasks)
-swiftlet_test(perception unit/perception swiftlet_perception)
+swiftlet_test(perception unit/perception swiftlet_perception swiftlet_sim)
 swiftlet_test(integration integration swiftlet_tasks swiftlet_core nlohmann_json::nlohmann_json)
 if(TARGET test_integration)
   add_dependencies(test_integration swiftlet)
@@ -42,6 +42,8 @@ file(GLOB BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(BENCH_SRC)
 add_executable(swiftlet_bench ${BENCH_SRC})
 target_link_libraries(swiftlet_bench PRIVATE swiftlet_tasks benchmark::benchmark_main swiftlet_warnings)
+# The gap benchmark reads the gap camera from config/vehicles/gap_830g.yaml.
+target_compile_definitions(swiftlet_bench PRIVATE SWIFTLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The report plotter's own checks (Python + matplotlib, synthetic input).

@@ -31,3 +31,18 @@ motor_tilt_rad: 0.2617993877991494   # 15°
 drag_linear_Nspm: [0.12, 0.12, 0.18]
 servo_rate_radps: 6.0
 servo_omega_n: 200.0
+camera:                   # forward mvBlueFOX-MLC200w, 752×480, 180° lens (A.4.1)
+  model: equidistant      # r = f·θ
+  width_px: 752
+  height_px: 480
+  # f = 168 px puts the 180° image circle (radius f·π/2 = 264 px) across the whole 752 px width
+  # and just beyond the 480 px height: the full 180° horizontally, where the gap swings while the
+  # vehicle yaws, and ±82° vertically. Inscribing the circle in the height (f = 153 px) would show
+  # the last 8° up and down too, for 9% less resolution on the gap (0.34°/px here).
+  fx_px: 168.0
+  fy_px: 168.0
+  cx_px: 375.5            # image centre in OpenCV's pixel convention
+  cy_px: 239.5
+  fov_deg: 180.0
+  p_BC_m: [0.06, 0.0, 0.0]  # lens 6 cm ahead of the body centre, on the front of the centre cross
+  tilt_down_deg: 0.0      # forward

@@ -2,8 +2,15 @@
 // The gap of Appendix A as the world has it (config `gap.*`): a rectangular opening, width along
 // the gap's x (long side) and height along its y (short side), in the plane z_G = 0 of frame G.
 // The sim builds the frame and checks collisions from it; in oracle mode the mission knows it.
+//
+// The frame carries the black-and-white pattern the detector finds (A.3.1, Fig. A.1): around the
+// opening a white margin, then a black band, then white up to the frame's outer border. The
+// band's outer edge is the pattern's outer quadrangle, its inner edge the inner quadrangle; a
+// detector knows the gap from their nesting and the ratio of their areas.
 #pragma once
+#include <array>
 #include <numbers>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -17,6 +24,12 @@ struct GapDescription {
   double width_m = 0.80;     // long side, along the gap's x
   double height_m = 0.28;    // short side, along the gap's y
   double frame_border_m = 0.30;  // frame around the opening; beyond it the vehicle passes freely
+  // Pattern: white margin between the opening's edge and the black band, and the band's width.
+  // In the gap camera (config/vehicles/gap_830g.yaml, f = 168 px) the default 4 cm margin keeps
+  // the band's inner edge 2.2 px from the opening's edge (whatever is seen through it) at 3 m, and
+  // the 10 cm band is 2.8 px wide at 6 m. Inner quadrangle 0.88 x 0.36 m, outer 1.08 x 0.56 m.
+  double pattern_margin_m = 0.04;
+  double pattern_band_m = 0.10;
 
   template <class V> void visit(V& v) {
     v.num("center_W", center_W, -1e3, 1e3, "gap centre in W, m");
@@ -25,6 +38,36 @@ struct GapDescription {
     v.num("width_m", width_m, 0.05, 10.0, "opening width (long side), m");
     v.num("height_m", height_m, 0.05, 10.0, "opening height (short side), m");
     v.num("frame_border_m", frame_border_m, 0.0, 10.0, "frame border around the opening, m");
+    v.num("pattern_margin_m", pattern_margin_m, 0.0, 10.0, "white margin between the opening and the black band, m");
+    v.num("pattern_band_m", pattern_band_m, 1e-3, 10.0, "width of the black band of the detection pattern, m");
+  }
+
+  // Half sizes (along x_G, y_G) of the pattern's inner and outer quadrangles.
+  Eigen::Vector2d pattern_inner_half_m() const {
+    return 0.5 * Eigen::Vector2d(width_m, height_m) + Eigen::Vector2d::Constant(pattern_margin_m);
+  }
+  Eigen::Vector2d pattern_outer_half_m() const {
+    return pattern_inner_half_m() + Eigen::Vector2d::Constant(pattern_band_m);
+  }
+  // The pattern's 8 corners in G (z_G = 0): the outer quadrangle's 4, then the inner's 4, both in
+  // the order (-x,-y), (+x,-y), (+x,+y), (-x,+y) — counter-clockwise seen from +z_G. Corner k of
+  // the outer and corner 4 + k of the inner lie on the same diagonal.
+  std::array<Eigen::Vector3d, 8> pattern_corners_G() const {
+    std::array<Eigen::Vector3d, 8> c;
+    const Eigen::Vector2d half[2] = {pattern_outer_half_m(), pattern_inner_half_m()};
+    constexpr double kSign[4][2] = {{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}};
+    for (size_t q = 0; q < 2; ++q) {
+      for (size_t k = 0; k < 4; ++k) {
+        c[4 * q + k] = Eigen::Vector3d(kSign[k][0] * half[q].x(), kSign[k][1] * half[q].y(), 0.0);
+      }
+    }
+    return c;
+  }
+  // Area of the outer quadrangle over the inner one (1.91 by default): what the nested-quadrangle
+  // check compares with, in the undistorted image (exact in a fronto-parallel view).
+  double pattern_area_ratio() const {
+    const Eigen::Vector2d o = pattern_outer_half_m(), i = pattern_inner_half_m();
+    return (o.x() * o.y()) / (i.x() * i.y());
   }
 
   // Gap axes in W. At zero roll and pitch the long side is horizontal (along W y), the short side
@@ -42,5 +85,17 @@ struct GapDescription {
            base;
   }
 };
+
+// What ranges cannot express: the pattern must fit on the frame, with white beyond the band (the
+// outer quadrangle's edge needs a white side). Returns false with the key and what is wrong.
+inline bool check_gap_description(const GapDescription& g, std::string& key, std::string& what) {
+  if (!(g.pattern_margin_m + g.pattern_band_m < g.frame_border_m)) {
+    key = "pattern_band_m";
+    what = "pattern_margin_m + pattern_band_m (" + std::to_string(g.pattern_margin_m + g.pattern_band_m) +
+           " m) must be less than frame_border_m (" + std::to_string(g.frame_border_m) + " m)";
+    return false;
+  }
+  return true;
+}
 
 }  // namespace swiftlet::msg

@@ -21,20 +21,6 @@ using ::testing::HasSubstr;
 const std::string kImageA = std::string(SWIFTLET_DATA_DIR) + "/apriltag/33369213973_9d9bb4cc96_c";
 const std::string kImageB = std::string(SWIFTLET_DATA_DIR) + "/apriltag/34085369442_304b6bafd9_c";
 
-// stdout only (run_swiftlet merges stderr, where logging goes).
-RunResult run_stdout(const std::string& args) {
-  const auto out = std::filesystem::temp_directory_path() / ("swiftlet_detect_" + std::to_string(::getpid()) + ".out");
-  const std::string cmd = std::string(SWIFTLET_BINARY) + " " + args + " > " + out.string() + " 2>/dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  std::filesystem::remove(out);
-  return r;
-}
 
 std::vector<nlohmann::ordered_json> json_lines(const std::string& text) {
   std::vector<nlohmann::ordered_json> lines;

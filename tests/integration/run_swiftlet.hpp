@@ -19,9 +19,11 @@ struct RunResult {
   std::string output;  // stdout + stderr
 };
 
-inline RunResult run_swiftlet(const std::string& args) {
+// Runs the binary with `args`; stdout and stderr together, or stdout only (logging goes to stderr).
+inline RunResult run_swiftlet(const std::string& args, bool with_stderr = true) {
   const auto log = std::filesystem::temp_directory_path() / ("swiftlet_run_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(SWIFTLET_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd =
+      std::string(SWIFTLET_BINARY) + " " + args + " > " + log.string() + (with_stderr ? " 2>&1" : " 2>/dev/null");
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -32,6 +34,7 @@ inline RunResult run_swiftlet(const std::string& args) {
   std::filesystem::remove(log);
   return r;
 }
+inline RunResult run_stdout(const std::string& args) { return run_swiftlet(args, false); }
 
 inline nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
