@@ -71,8 +71,10 @@ double LandingMission::approach(const msg::StateEstimate& x, int64_t t_ns) const
 
 void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   if (!ekf_.initialized()) {
-    // A first sighting (the platform EKF needs two): head for it at the exploration height
-    // instead of flying on along the exploration row — a wide lens sees the pad 10 m off.
+    // Seen, but not again long enough for the platform EKF to start (a glimpse at the edge of the
+    // wide lens, 10 m off): head for the sighting at the exploration height instead of flying on
+    // along the exploration row. Usually the next frames initialize the EKF: keep the reference.
+    if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 <= params_.climb_after_s) return;
     const Eigen::Vector3d there(last_detection_W_.x(), last_detection_W_.y(), explore_z_W_);
     const Eigen::Vector3d heading_to = msg::sample(ref_, segment_end_ns_).p_W;
     if ((heading_to - there).head<2>().norm() > 1.0) fly_to(msg::sample(ref_, t_ns).p_W, there, t_ns);
