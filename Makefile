@@ -33,11 +33,16 @@ bench: build
 clean:
 	rm -rf build out
 
-# Monte-Carlo sweeps (not CI): 20 seeds at each gap inclination of issue 03's acceptance table.
+# Monte-Carlo sweeps (not CI): 20 seeds at each gap inclination of the acceptance tables, in
+# camera mode (issue 06, >= 90 %) and oracle mode (issue 03, >= 95 %).
 campaign: build
 	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-gap \
 	  --vary "gap.roll_deg=0,gap.pitch_deg=0" --vary "gap.roll_deg=20,gap.pitch_deg=0" \
 	  --vary "gap.roll_deg=45,gap.pitch_deg=0" --vary "gap.roll_deg=30,gap.pitch_deg=30" \
+	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m,detection_rate,pose_err_m_mean --min-success 0.90
+	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-gap-oracle \
+	  --vary "perception.mode=oracle,gap.roll_deg=0,gap.pitch_deg=0" --vary "perception.mode=oracle,gap.roll_deg=20,gap.pitch_deg=0" \
+	  --vary "perception.mode=oracle,gap.roll_deg=45,gap.pitch_deg=0" --vary "perception.mode=oracle,gap.roll_deg=30,gap.pitch_deg=30" \
 	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m --min-success 0.95
 
 # Issue 05's sweep: 20 seeds (each seed also jitters the platform's start and heading) for each

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/sim_landing_sensors_task.hpp"
 
-#include <cstring>
+#include "sim/camera_frames.hpp"
 
 namespace swiftlet::sim {
 
@@ -40,22 +40,11 @@ void SimLandingSensorsTask::step(const Tick& tick) {
       return;
     }
   }
-  uint32_t slot = 0;
-  if (!ch_.frames.acquire(slot)) return;  // the detector holds every buffer: frame dropped, counted
-  const GrayImage& img = world_.camera.render(world_.scene, T_WC, frames_++);
-  uint8_t* dst = ch_.frames.data(slot);
-  for (int y = 0; y < img.height; ++y) {
-    std::memcpy(dst + static_cast<size_t>(y) * static_cast<size_t>(img.width),
-                img.data.data() + static_cast<size_t>(y) * static_cast<size_t>(img.stride), static_cast<size_t>(img.width));
+  // A full pool drops the frame (the detector holds every buffer; the pool counts it).
+  if (render_into(ch_.frames, world_.camera, world_.scene, T_WC, frames_, tick.now_ns, frame_seq_)) {
+    ++frames_;
+    ++frame_seq_;
   }
-  msg::CameraFrame f;
-  f.header.stamp_ns = tick.now_ns;
-  f.header.seq = frame_seq_++;
-  f.slot = slot;
-  f.width = img.width;
-  f.height = img.height;
-  f.stride = img.width;
-  ch_.frames.publish(f);
 }
 
 }  // namespace swiftlet::sim

@@ -13,8 +13,19 @@ void EkfTask::step(const Tick& tick) {
     ekf_.propagate(imu);
     last_imu_ = imu.header;
   }
+  msg::MissionStatus status;
+  while (in_.mission_status != nullptr && in_.mission_status->pop(status)) mode_ = status.mode;
+  const bool vision_only =
+      in_.mission_status != nullptr && (mode_ == msg::MissionMode::GapApproach || mode_ == msg::MissionMode::GapTraverse);
   msg::PoseMeasurement z;
-  while (in_.pose.pop(z)) ekf_.update_pose(z);
+  while (in_.pose.pop(z)) {
+    if (vision_only) {
+      ++vio_dropped_;
+      continue;
+    }
+    ekf_.update_pose(z);
+  }
+  while (in_.vision_pose != nullptr && in_.vision_pose->pop(z)) ekf_.update_pose(z);
   if (fresh) trace_stage(stage_ekf_, last_imu_.trace_id);
   msg::StateEstimate x = ekf_.estimate();
   x.header.stamp_ns = ekf_.initialized() ? x.header.stamp_ns : tick.now_ns;

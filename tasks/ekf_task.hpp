@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // ekf, 250 Hz: propagates the vehicle error-state EKF with every queued IMU sample, then applies
-// the (delayed) pose measurements that arrived, re-propagating to the present (estimation::Ekf),
+// the (delayed) pose measurements that arrived (VIO-like sensor, gap PnP), re-propagating to the present (estimation::Ekf),
 // and publishes the estimate to each consumer.
 #pragma once
 #include <vector>
@@ -10,6 +10,7 @@
 #include "core/recorder.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
+#include "core/msg/mission_status.hpp"
 #include "pipelines/estimation/ekf.hpp"
 
 namespace swiftlet::tasks {
@@ -19,12 +20,18 @@ class EkfTask final : public Task {
   struct Inputs {
     Channel<msg::ImuSample>& imu;
     Channel<msg::PoseMeasurement>& pose;
+    Channel<msg::PoseMeasurement>* vision_pose = nullptr;  // gap detector (camera mode), optional
+    // Camera-mode gap: the mission's mode. During GapApproach and GapTraverse the state comes
+    // from the gap detections and the IMU only (A.3.1, A.5.4): the VIO-like poses (standing for
+    // the down-looking sensors of A.2.6) are dropped, and counted.
+    Channel<msg::MissionStatus>* mission_status = nullptr;
   };
   EkfTask(estimation::Ekf& ekf, Inputs in, std::vector<Channel<msg::StateEstimate>*> out, Histogram& imu_to_estimate_ns)
       : ekf_(ekf), in_(in), out_(std::move(out)), latency_(imu_to_estimate_ns) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::StateEstimate>* topic) { rec_ = topic; }
+  uint64_t vio_poses_dropped() const { return vio_dropped_; }
 
  private:
   TaskSpec spec_{"ekf", Periodic{4 * kNsPerMs, 0}, 80, -1, 0};
@@ -35,6 +42,8 @@ class EkfTask final : public Task {
   const uint16_t stage_ekf_ = trace_name("ekf");
   uint64_t seq_ = 0;
   msg::Header last_imu_;
+  msg::MissionMode mode_ = msg::MissionMode::Idle;
+  uint64_t vio_dropped_ = 0;
   Recorder::Topic<msg::StateEstimate>* rec_ = nullptr;
 };
 

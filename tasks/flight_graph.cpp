@@ -22,6 +22,12 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   Channel<msg::TargetDetection>* det_mission =
       landing ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
   Channel<msg::RangeSample>* range_mission = landing ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
+  const bool gap_camera = cfg.mission == "gap" && cfg.perception.mode == PerceptionParams::Mode::Camera;
+  if (gap_camera && b.frames == nullptr) throw std::runtime_error("gap (camera mode): needs the forward camera's frames");
+  Channel<msg::PoseMeasurement>* pose_gap =
+      gap_camera ? &channels_.make<msg::PoseMeasurement>("gap_detector->ekf", 16) : nullptr;
+  Channel<msg::MissionStatus>* status_ekf =
+      gap_camera ? &channels_.make<msg::MissionStatus>("mission->ekf.status", 8) : nullptr;
 
   if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
     throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
@@ -35,7 +41,8 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
                                               b.motors, imu_to_motor_ns);
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
   if (est_tag != nullptr) est_out.push_back(est_tag);
-  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf}, std::move(est_out), imu_to_estimate_ns);
+  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf, pose_gap, status_ekf}, std::move(est_out),
+                                        imu_to_estimate_ns);
   control::PositionControllerParams position = cfg.position_controller;
   position.drag_per_mass_B = cfg.vehicle.drag_linear_Nspm / cfg.vehicle.total_mass_kg();
   if (cfg.controller.type == ControllerChoice::Type::Pampc) {
@@ -53,6 +60,7 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   MissionTask::Outputs mission_out{{&ref_ctrl}, {}};
   if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
+  if (status_ekf != nullptr) mission_out.status.push_back(status_ekf);
   if (cfg.mission == "gap") {
     mission_logic_ = std::make_unique<mission::GapMission>(cfg.gap_mission, cfg.gap);
   } else if (cfg.mission == "pampc_circle") {
@@ -79,6 +87,13 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   } else {
     mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out);
   }
+  if (gap_camera) {
+    gap_detector_ = std::make_unique<perception::GapDetector>(cfg.gap_detector, cfg.vehicle.camera, cfg.gap);
+    std::vector<Channel<msg::PoseMeasurement>*> gap_out{pose_gap};
+    if (b.gap_pose_observer != nullptr) gap_out.push_back(b.gap_pose_observer);
+    gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.camera, cfg.gap, *b.frames,
+                                                  std::move(gap_out));
+  }
 
   if (recorder != nullptr) {
     // Capacities cover a 20 ms recorder period at the producers' rates with margin.
@@ -86,6 +101,7 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
                           &recorder->add_topic<msg::PoseMeasurement>("/pose", 32),
                           landing ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
     if (tag_task_) tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8));
+    if (gap_task_) gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8));
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
     auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
     if (controller_) controller_->record_to(&rate_topic);
@@ -106,6 +122,7 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   if (mpc_) runtime.add(*mpc_);
   runtime.add(*mission_);
   if (tag_task_) runtime.add(*tag_task_);
+  if (gap_task_) runtime.add(*gap_task_);
 }
 
 std::vector<const ChannelBase*> FlightGraph::channels() const { return channels_.list(); }

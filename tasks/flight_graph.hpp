@@ -4,6 +4,7 @@
 //   ImuSource, PoseSource → sensor_io ─imu→ ekf ─estimate→ controller ─rate/thrust→ rate_loop → MotorSink
 //                                     └─imu────────────────────────────────────────→ rate_loop
 //                                              ekf ─estimate→ mission ─reference→ controller
+//   frames → tag_detector ─pad→ mission (landing);  frames → gap_detector ─pose→ ekf (gap, camera mode)
 //
 // All channels and pipelines are allocated here, once; tasks hold references. The world around it
 // (plant + scorer in sim, the log in replay, drivers onboard) binds the driver interfaces and may
@@ -22,6 +23,7 @@
 #include "tasks/controller_task.hpp"
 #include "tasks/mpc_task.hpp"
 #include "tasks/ekf_task.hpp"
+#include "tasks/gap_detector_task.hpp"
 #include "tasks/mission_task.hpp"
 #include "tasks/rate_loop_task.hpp"
 #include "tasks/sensor_io_task.hpp"
@@ -43,6 +45,8 @@ class FlightGraph {
     FramePool* frames = nullptr;
     drivers::RangeSource* range = nullptr;
     Channel<msg::TargetDetection>* detection_observer = nullptr;
+    // Gap in camera mode: the forward camera's frames (`frames`) and an observer of the gap poses.
+    Channel<msg::PoseMeasurement>* gap_pose_observer = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const SimConfig& cfg, Bindings bindings, Recorder* recorder);
@@ -56,6 +60,8 @@ class FlightGraph {
   Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
   const MpcTask* mpc() const { return mpc_.get(); }
   const TagDetectorTask* tag_detector() const { return tag_task_.get(); }
+  const GapDetectorTask* gap_detector() const { return gap_task_.get(); }
+  const EkfTask& ekf_task() const { return *ekf_task_; }
 
  private:
   ChannelSet channels_;
@@ -71,6 +77,8 @@ class FlightGraph {
   std::unique_ptr<MissionTask> mission_;
   std::unique_ptr<perception::TagDetector> tag_detector_;
   std::unique_ptr<TagDetectorTask> tag_task_;
+  std::unique_ptr<perception::GapDetector> gap_detector_;
+  std::unique_ptr<GapDetectorTask> gap_task_;
 };
 
 }  // namespace swiftlet::tasks

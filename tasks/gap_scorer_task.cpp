@@ -1,17 +1,20 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/gap_scorer_task.hpp"
 
+#include <algorithm>
+
 #include "core/msg/reference_sampling.hpp"
 
 namespace swiftlet::tasks {
 
 GapScorerTask::GapScorerTask(Inputs in, const msg::GapDescription& gap, const msg::VehicleDescription& vehicle,
-                             int64_t time_limit_ns, std::atomic<bool>& stop)
+                             int64_t time_limit_ns, std::atomic<bool>& stop, double camera_rate_hz)
     : in_(in),
       gap_(gap),
       monitor_(gap, sim::vehicle_extent_points_B(vehicle)),
       time_limit_ns_(time_limit_ns),
-      stop_(stop) {}
+      stop_(stop),
+      camera_rate_hz_(camera_rate_hz) {}
 
 void GapScorerTask::step(const Tick& tick) {
   reference_.begin();
@@ -23,6 +26,11 @@ void GapScorerTask::step(const Tick& tick) {
     reference_.advance_to(t);
     status_.advance_to(t);
     monitor_.update(truth.p_WB, truth.q_WB);
+    truth_history_[truth_next_] = TruthAt{t, truth.p_WB};
+    truth_next_ = (truth_next_ + 1) % kTruthHistory;
+    const msg::MissionMode mode = status_.current().mode;
+    if (mode == msg::MissionMode::GapApproach && approach_from_ns_ < 0) approach_from_ns_ = t;
+    if (mode != msg::MissionMode::GapApproach && approach_from_ns_ >= 0 && approach_to_ns_ < 0) approach_to_ns_ = t;
     if ((truth.q_WB * Eigen::Vector3d::UnitZ()).z() < -0.5 && status_.current().mode != msg::MissionMode::GapTraverse) {
       crashed_ = true;  // upside down outside the traverse: lost control
     }
@@ -48,6 +56,19 @@ void GapScorerTask::step(const Tick& tick) {
   }
   reference_.finish();
   status_.finish();
+  msg::PoseMeasurement z;
+  while (in_.gap_pose != nullptr && in_.gap_pose->pop(z)) {
+    const int64_t t = z.header.stamp_ns;
+    if (approach_from_ns_ >= 0 && t >= approach_from_ns_ && (approach_to_ns_ < 0 || t < approach_to_ns_)) {
+      ++approach_detections_;
+    }
+    for (const TruthAt& h : truth_history_) {
+      if (h.t_ns != t) continue;
+      pose_err_sum_m_ += (z.p_WB - h.p_WB).norm();
+      ++scored_detections_;
+      break;
+    }
+  }
 
   if (status_.current().mode == msg::MissionMode::Failsafe && failure_.empty()) failure_ = "planner found no feasible plan";
   if (crashed_ && failure_.empty()) failure_ = "crashed";
@@ -83,7 +104,18 @@ nlohmann::ordered_json GapScorerTask::metrics() const {
                                                                : nlohmann::ordered_json(nullptr)},
           {"collided", monitor_.collided()},
           {"passed", monitor_.passed()},
-          {"recovered", recovered_}};
+          {"recovered", recovered_},
+          {"detection_rate", detection_rate()},
+          {"pose_err_m_mean", scored_detections_ > 0 ? nlohmann::ordered_json(pose_err_sum_m_ / scored_detections_)
+                                                      : nlohmann::ordered_json(nullptr)}};
+}
+
+nlohmann::ordered_json GapScorerTask::detection_rate() const {
+  if (camera_rate_hz_ <= 0.0 || approach_from_ns_ < 0) return nullptr;
+  const int64_t to = approach_to_ns_ >= 0 ? approach_to_ns_ : approach_from_ns_;
+  const double frames = static_cast<double>(to - approach_from_ns_) * 1e-9 * camera_rate_hz_;
+  return frames >= 1.0 ? nlohmann::ordered_json(std::min(1.0, static_cast<double>(approach_detections_) / frames))
+                       : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace swiftlet::tasks

@@ -123,6 +123,14 @@ int run_sim(const SimArgs& args) {
                       {"feedback_us", histogram_us(st.feedback_ns)},
                       {"qp_iterations_mean", st.solves > 0 ? static_cast<double>(st.qp_iterations) / static_cast<double>(st.solves) : 0.0}};
   }
+  if (const GapDetectorTask* gap = flight.gap_detector()) {
+    const auto& st = gap->stats();
+    summary["gap_detector"] = {{"frames", st.frames},
+                               {"detections", st.detections},
+                               {"from_roi", st.from_roi},
+                               {"detect_us", histogram_us(st.detect_ns)},
+                               {"vio_poses_dropped", flight.ekf_task().vio_poses_dropped()}};
+  }
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
   }

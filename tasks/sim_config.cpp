@@ -23,10 +23,10 @@ void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::ve
     errors.push_back(origins.where("mpc.model.horizon_n") + ": key 'mpc.model.horizon_n': must be " +
                      std::to_string(control::pampc::kHorizon) + " (the horizon the solver is compiled for)");
   }
-  if (cfg.perception.mode == PerceptionParams::Mode::Camera) {
+  if (cfg.perception.mode == PerceptionParams::Mode::Camera && cfg.mission != "gap") {
     errors.push_back(origins.where("perception.mode") +
-                     ": key 'perception.mode': 'camera' (gap detection from the fisheye camera) is not available yet; "
-                     "use 'oracle'");
+                     ": key 'perception.mode': 'camera' is the gap mission's (gap detection from the fisheye); "
+                     "mission '" + cfg.mission + "' takes 'oracle'");
   }
   const double circle_m = 2.0 * std::numbers::pi * cfg.circle.radius_m * cfg.circle.laps;
   if (circle_m < cfg.circle.speed_mps * cfg.circle.ramp_s) {

@@ -26,22 +26,29 @@
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
 #include "sim/platform_path.hpp"
+#include "tasks/gap_detector_task.hpp"
 #include "sim/rangefinder.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/surfaces.hpp"
 #include "sim/render/tag_texture.hpp"
 #include "pipelines/mission/landing_mission.hpp"
+#include "pipelines/perception/gap_detector.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "pipelines/perception/tag_pose.hpp"
 
 namespace swiftlet::tasks {
 
 // Where the flight graph's knowledge of the world comes from (DESIGN §5 `perception.mode`).
+// oracle: the VIO-like pose sensor all along. camera (`gap`): gap detections in the forward
+// fisheye (A.3.1) fused with the IMU, and during the approach and traverse only those; the pose
+// sensor stands for the down-looking sensors that carry take-off, hover and recovery (A.2.6).
 struct PerceptionParams {
   enum class Mode { Oracle, Camera };
-  Mode mode = Mode::Oracle;  // oracle: VIO-like pose sensor, gap pose known
+  Mode mode = Mode::Oracle;
+  double camera_rate_hz = 30.0;  // forward camera in camera mode (A.3.1: the detector runs > 30 Hz)
   template <class V> void visit(V& v) {
     v.choice("mode", mode, {{"oracle", Mode::Oracle}, {"camera", Mode::Camera}}, "oracle | camera");
+    v.num("camera_rate_hz", camera_rate_hz, 1.0, 200.0, "forward camera frame rate in camera mode, Hz");
   }
 };
 
@@ -99,6 +106,8 @@ struct SimConfig {
   mission::TrackMissionParams track;
   mission::LandingMissionParams landing;
   perception::TagDetectorParams tag_detector;
+  perception::GapDetectorParams gap_detector;
+  GapPoseParams gap_pose;
   perception::TagPoseParams tag_pose;  // landing: filled from the sim's pad (its tag sizes and ids)
   sim::PlatformParams platform;
   sim::LandingPadParams pad;
@@ -131,6 +140,8 @@ struct SimConfig {
     v.section("track", track);
     v.section("landing", landing);
     v.section("tag_detector", tag_detector);
+    v.section("gap_detector", gap_detector);
+    v.section("gap_pose", gap_pose);
     v.section("platform", platform);
     v.section("pad", pad);
     v.section("ground", ground);

@@ -3,6 +3,9 @@
 
 #include <sstream>
 
+#include "sim/render/gap_pattern.hpp"
+#include "sim/render/surfaces.hpp"
+
 namespace swiftlet::tasks {
 
 namespace {
@@ -58,8 +61,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   motor_sink_ = std::make_unique<sim::SimMotorSink>(motor);
 
   const bool landing = cfg_.mission == "landing";
+  const bool gap_camera = cfg_.mission == "gap" && cfg_.perception.mode == PerceptionParams::Mode::Camera;
   Channel<msg::StateEstimate>* truth_sensors =
-      landing ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
+      landing || gap_camera ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
   plant_task_ = std::make_unique<sim::SimVehicleTask>(
       *plant_, *imu_model_, *pose_sensor_,
       sim::SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
@@ -92,6 +96,20 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
     bindings.range = range_source_.get();
     bindings.detection_observer = det_scorer;
   }
+  Channel<msg::PoseMeasurement>* gap_pose_scorer = nullptr;
+  if (gap_camera) {
+    // The forward fisheye sees the textured ground and the gap frame with its pattern.
+    scene_ = std::make_unique<sim::Scene>();
+    sim::add_ground(*scene_, cfg_.ground);
+    sim::add_gap_frame(*scene_, cfg_.gap);
+    camera_ = std::make_unique<sim::CameraRenderer>(cfg_.vehicle.camera, cfg_.render, seed * 0x9E3779B97F4A7C15ULL + 3);
+    frames_ = std::make_unique<FramePool>(cfg_.vehicle.camera.width_px, cfg_.vehicle.camera.height_px);
+    gap_camera_ = std::make_unique<sim::SimGapCameraTask>(*scene_, *camera_, *truth_sensors, *frames_,
+                                                          cfg_.perception.camera_rate_hz);
+    gap_pose_scorer = &channels_.make<msg::PoseMeasurement>("gap_detector->scorer", 16);
+    bindings.frames = frames_.get();
+    bindings.gap_pose_observer = gap_pose_scorer;
+  }
   flight_ = std::make_unique<FlightGraph>(cfg_, bindings, recorder);
   if (landing) {
     scorer_ = std::make_unique<LandingScorerTask>(LandingScorerTask::Inputs{truth, status_scorer, *det_scorer},
@@ -99,8 +117,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
                                                   cfg_.landing_sim.touchdown_tol_m, s_to_ns(cfg_.duration_s), stop);
     static_cast<LandingScorerTask&>(*scorer_).observe_blackout(landing_sensors_.get());
   } else if (cfg_.mission == "gap") {
-    scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer}, cfg_.gap,
-                                              cfg_.vehicle, s_to_ns(cfg_.duration_s), stop);
+    scorer_ = std::make_unique<GapScorerTask>(GapScorerTask::Inputs{truth, ref_scorer, status_scorer, gap_pose_scorer},
+                                              cfg_.gap, cfg_.vehicle, s_to_ns(cfg_.duration_s), stop,
+                                              gap_camera ? cfg_.perception.camera_rate_hz : 0.0);
   } else if (is_pampc_mission(cfg_.mission)) {
     PampcScorerTask::Setup setup;
     setup.camera = cfg_.vehicle.camera;
@@ -132,6 +151,7 @@ SimGraph::~SimGraph() = default;
 void SimGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*plant_task_);
   if (landing_sensors_) runtime.add(*landing_sensors_);
+  if (gap_camera_) runtime.add(*gap_camera_);
   flight_->add_to(runtime);
   runtime.add(*scorer_);
   if (recorder_task_) runtime.add(*recorder_task_);

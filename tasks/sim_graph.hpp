@@ -16,6 +16,7 @@
 #include "core/runtime.hpp"
 #include "sim/sim_drivers.hpp"
 #include "sim/sim_vehicle_task.hpp"
+#include "sim/sim_gap_camera_task.hpp"
 #include "sim/sim_landing_sensors_task.hpp"
 #include "core/frame_pool.hpp"
 #include "tasks/flight_graph.hpp"
@@ -63,6 +64,7 @@ class SimGraph {
   std::unique_ptr<FramePool> frames_;
   std::unique_ptr<sim::SimRangeSource> range_source_;
   std::unique_ptr<sim::SimLandingSensorsTask> landing_sensors_;
+  std::unique_ptr<sim::SimGapCameraTask> gap_camera_;
 };
 
 }  // namespace swiftlet::tasks

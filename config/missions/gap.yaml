@@ -1,12 +1,15 @@
 # `swiftlet sim gap`: take off, plan the traverse of an inclined 80 × 28 cm gap (A.2.1–A.2.2,
 # v0,max = 3 m/s, d_min = 0.25 m) and the approach to it (A.2.3–A.2.5), fly it with replanning,
-# pass the gap ballistically and recover to hover (A.2.6). Perception: oracle (gap pose known,
-# state from the EKF fusing IMU and the 30 Hz VIO-like pose). Vary the gap with
-# --set gap.roll_deg=R --set gap.pitch_deg=P.
+# pass the gap ballistically and recover to hover (A.2.6). Perception: camera (A.3.1) — the gap
+# detector on the rendered 180° fisheye at 30 Hz gives the pose relative to the gap, fused with
+# the IMU; during approach and traverse nothing else; the 30 Hz VIO-like pose stands for the
+# down-looking sensors of take-off, hover and recovery. --set perception.mode=oracle: the VIO-like
+# pose all along. Vary the gap with --set gap.roll_deg=R --set gap.pitch_deg=P.
 vehicle_file: gap_830g
 duration_s: 30.0
 perception:
-  mode: oracle
+  mode: camera
+  camera_rate_hz: 30.0
 gap:
   center_W: [3.5, 0.0, 2.0]
   roll_deg: 30.0
