@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
 // `swiftlet report DIR`: exports the recorded run (DIR/log.mcap, if the run was recorded) to
-// DIR/report/trajectory.csv — truth, estimate and reference positions and the mode at 100 Hz —
-// then has tools/report/plot_report.py (Debian's python3 + matplotlib) draw the PNGs from it,
-// DIR/summary.json and DIR/histograms.json.
+// DIR/report/trajectory.csv — truth, estimate and reference positions and the mode at 100 Hz,
+// followed (appended, so readers of the older layout still find their columns) by truth and
+// estimate velocity and Z-Y-X roll/pitch/yaw in degrees — then has tools/report/plot_report.py
+// (Debian's python3 + matplotlib) draw the PNGs from it, DIR/summary.json and DIR/histograms.json.
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 
 #include <spdlog/spdlog.h>
 
@@ -42,11 +46,23 @@ long advance(const std::vector<T>& v, long i, int64_t t, Stamp stamp) {
   return i;
 }
 
+// Z-Y-X (yaw, pitch, roll) Euler angles of q_WB in degrees, as (roll, pitch, yaw).
+Eigen::Vector3d roll_pitch_yaw_deg(const Eigen::Quaterniond& q_WB) {
+  const Eigen::Matrix3d R = q_WB.normalized().toRotationMatrix();
+  const double rad2deg = 180.0 / std::numbers::pi;
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                         std::atan2(R(1, 0), R(0, 0))) * rad2deg;
+}
+
+void write_xyz(std::ostream& out, const Eigen::Vector3d& v) { out << ',' << v.x() << ',' << v.y() << ',' << v.z(); }
+
 bool export_trajectory(const Timeline& tl, const std::string& path) {
   std::ofstream out(path);
   if (!out) return false;
   out.precision(9);
-  out << "t_s,x_true,y_true,z_true,x_est,y_est,z_est,x_ref,y_ref,z_ref,mode\n";
+  out << "t_s,x_true,y_true,z_true,x_est,y_est,z_est,x_ref,y_ref,z_ref,mode,"
+         "vx_true,vy_true,vz_true,vx_est,vy_est,vz_est,"
+         "roll_true_deg,pitch_true_deg,yaw_true_deg,roll_est_deg,pitch_est_deg,yaw_est_deg\n";
   long ie = -1, ir = -1, is = -1;
   const auto stamp = [](const auto& m) { return m.header.stamp_ns; };
   for (size_t k = 0; k < tl.truth.size(); k += 10) {  // 1 kHz truth → 100 Hz rows
@@ -68,7 +84,22 @@ bool export_trajectory(const Timeline& tl, const std::string& path) {
     } else {
       out << ",,,";
     }
-    out << (is >= 0 ? msg::to_string(tl.status[static_cast<size_t>(is)].mode) : "Idle") << '\n';
+    out << (is >= 0 ? msg::to_string(tl.status[static_cast<size_t>(is)].mode) : "Idle");
+    const msg::StateEstimate* e =
+        ie >= 0 && tl.estimate[static_cast<size_t>(ie)].valid ? &tl.estimate[static_cast<size_t>(ie)] : nullptr;
+    write_xyz(out, x.v_WB);
+    if (e) {
+      write_xyz(out, e->v_WB);
+    } else {
+      out << ",,,";
+    }
+    write_xyz(out, roll_pitch_yaw_deg(x.q_WB));
+    if (e) {
+      write_xyz(out, roll_pitch_yaw_deg(e->q_WB));
+    } else {
+      out << ",,,";
+    }
+    out << '\n';
   }
   return static_cast<bool>(out);
 }

@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: Apache-2.0
 # Writes a plausible `swiftlet report DIR` export (report/trajectory.csv, histograms.json,
-# summary.json) from a synthetic hover flight, so plot_report.py can be tested and eyeballed
-# without building or flying the C++ stack. Deterministic (fixed seed).
-# Usage: make_sample.py DIR [--no-trajectory] [--failed]
+# summary.json) from a synthetic hover flight with one gap pass, so plot_report.py can be tested
+# and eyeballed without building or flying the C++ stack. Deterministic (fixed seed).
+# Usage: make_sample.py DIR [--no-trajectory] [--failed] [--old-csv]
 import argparse
 import json
 import math
@@ -62,19 +62,30 @@ def _min_jerk(a, b, s):
     return a + (b - a) * (10 * s**3 - 15 * s**4 + 6 * s**5)
 
 
+def _smooth(s):
+    """Min-jerk 0 → 1 blend of s clamped to [0, 1]."""
+    return _min_jerk(0.0, 1.0, s)
+
+
 def _trajectory(rng, failed):
     # Hover mission timeline (config/missions/hover.yaml), with a non-zero waypoint offset so the
-    # path views have something to show.
+    # path views have something to show, and one gap pass in the middle of the hold
+    # (GapApproach → GapTraverse → Recover, as config/missions/gap.yaml flies it) so state.png has
+    # its event lines to draw.
     t_takeoff, t_transfer, t_hover, t_land, t_landed, t_end = 1.0, 4.0, 7.0, 17.0, 20.0, 21.0
+    t_approach, t_traverse, t_recover, t_rehover = 8.0, 10.0, 10.5, 12.0
+    v_gap = 3.0  # m/s through the gap
     h = 1.5
     wp = (1.0, 0.5, 2.0)
     if failed:
         t_end = 12.0
-    rows = []
-    err = [0.0, 0.0, 0.0]
     n = int(t_end * 100) + 1
-    for i in range(n):
-        t = i / 100.0
+    ts = [i / 100.0 for i in range(n)]
+
+    # Reference (and mode) first, so velocity and attitude can be differentiated from it.
+    refs, modes = [], []
+    x_gap = wp[0]  # integrated along-track position of the gap pass
+    for t in ts:
         if t < t_takeoff:
             mode, ref = "Idle", None
         elif t < t_transfer:
@@ -84,26 +95,82 @@ def _trajectory(rng, failed):
             mode = "Hover"
             s = (t - t_transfer) / (t_hover - t_transfer)
             ref = (_min_jerk(0.0, wp[0], s), _min_jerk(0.0, wp[1], s), _min_jerk(h, wp[2], s))
+        elif t_approach <= t < t_rehover:
+            if t < t_traverse:
+                mode, vx = "GapApproach", v_gap * _smooth((t - t_approach) / (t_traverse - t_approach))
+            elif t < t_recover:
+                mode, vx = "GapTraverse", v_gap
+            else:
+                mode, vx = "Recover", v_gap * (1.0 - _smooth((t - t_recover) / (t_rehover - t_recover)))
+            x_gap += vx * 0.01
+            # A shallow dip through the gap, back to the hover height by the end of Recover.
+            dip = 0.25 * math.sin(math.pi * (t - t_approach) / (t_rehover - t_approach)) ** 2
+            ref = (x_gap, wp[1], wp[2] - dip)
         elif t < t_land:
-            mode, ref = "Hover", wp
+            mode, ref = "Hover", (x_gap, wp[1], wp[2])
         elif t < t_landed:
             mode = "Land"
-            ref = (wp[0], wp[1], _min_jerk(wp[2], 0.0, (t - t_land) / (t_landed - t_land)))
+            ref = (x_gap, wp[1], _min_jerk(wp[2], 0.0, (t - t_land) / (t_landed - t_land)))
         else:
-            mode, ref = "Landed", (wp[0], wp[1], 0.0)
+            mode, ref = "Landed", (x_gap, wp[1], 0.0)
+        refs.append(ref)
+        modes.append(mode)
+
+    def deriv(vals, i):
+        lo, hi = max(i - 1, 0), min(i + 1, n - 1)
+        if vals[lo] is None or vals[hi] is None or hi == lo:
+            return (0.0, 0.0, 0.0)
+        return tuple((vals[hi][k] - vals[lo][k]) / (ts[hi] - ts[lo]) for k in range(3))
+
+    vel_ref = [deriv(refs, i) for i in range(n)]
+    acc_ref = [deriv(vel_ref, i) for i in range(n)]
+
+    rows = []
+    err = [0.0, 0.0, 0.0]
+    verr = [0.0, 0.0, 0.0]
+    est_drift = [0.0, 0.0, 0.0]
+    for i, t in enumerate(ts):
+        mode, ref = modes[i], refs[i]
         # Tracking error: a slowly wandering first-order disturbance, larger while moving.
-        moving = mode in ("Takeoff", "Land") or (mode == "Hover" and t < t_hover)
+        moving = mode in ("Takeoff", "Land", "GapApproach", "GapTraverse", "Recover") or (
+            mode == "Hover" and t < t_hover)
         for k in range(3):
             err[k] = 0.98 * err[k] + rng.gauss(0.0, 0.004 if moving else 0.0015)
+            verr[k] = 0.95 * verr[k] + rng.gauss(0.0, 0.01 if moving else 0.003)
         if ref is None:
             true = (0.0, 0.0, 0.0)
         else:
             true = tuple(max(ref[k] + err[k], 0.0) if k == 2 else ref[k] + err[k] for k in range(3))
+        vel = tuple(vel_ref[i][k] + verr[k] for k in range(3))
+        a = acc_ref[i]
+        # Level flight needs tilt toward the acceleration: +pitch accelerates +x, +roll accelerates -y.
+        g = 9.81
+        roll = -math.degrees(math.atan2(a[1], g + a[2])) + 0.3 * verr[1] * 100.0
+        pitch = math.degrees(math.atan2(a[0], g + a[2])) + 0.3 * verr[0] * 100.0
+        if mode == "GapTraverse":
+            # Bank to match the tilted gap while passing it.
+            roll += 30.0 * math.sin(math.pi * (t - t_traverse) / (t_recover - t_traverse))
+        # Yaw turns through ±180° during the transfer so the plot's unwrapping gets exercised.
+        yaw = 175.0 + 10.0 * _smooth((t - t_transfer) / (t_hover - t_transfer)) + 0.2 * verr[2] * 100.0
+        yaw = (yaw + 180.0) % 360.0 - 180.0
+        att = (roll, pitch, yaw)
         if failed and t > 10.0:
             # Drift off and drop, as a crash would look.
-            true = (true[0] + 0.8 * (t - 10.0) ** 2, true[1], max(true[2] - 1.2 * (t - 10.0) ** 2, 0.0))
-        est = None if t < 0.2 else tuple(true[k] + rng.gauss(0.0, 0.006) for k in range(3))
-        rows.append((t, true, est, ref, mode))
+            dt = t - 10.0
+            true = (true[0] + 0.8 * dt ** 2, true[1], max(true[2] - 1.2 * dt ** 2, 0.0))
+            vel = (vel[0] + 1.6 * dt, vel[1], vel[2] - 2.4 * dt if true[2] > 0.0 else 0.0)
+            att = (att[0] + 40.0 * dt ** 2, att[1] - 15.0 * dt ** 2, att[2])
+        # Through the gap the tags are out of view: the estimate drifts, then snaps back in Recover.
+        for k in range(3):
+            est_drift[k] = est_drift[k] + rng.gauss(0.0, 0.003) if mode == "GapTraverse" else 0.9 * est_drift[k]
+        if t < 0.2:
+            est = vel_est = att_est = None
+        else:
+            est = tuple(true[k] + est_drift[k] + rng.gauss(0.0, 0.006) for k in range(3))
+            vel_est = tuple(vel[k] + 5.0 * est_drift[k] + rng.gauss(0.0, 0.02) for k in range(3))
+            att_est = tuple(att[k] + 0.5 + rng.gauss(0.0, 0.3) for k in range(3))
+            att_est = att_est[:2] + ((att_est[2] + 180.0) % 360.0 - 180.0,)
+        rows.append((t, true, est, ref, mode, vel, vel_est, att, att_est))
     return rows
 
 
@@ -116,6 +183,8 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--no-trajectory", action="store_true", help="omit report/trajectory.csv (run not recorded)")
     ap.add_argument("--failed", action="store_true", help="simulate a crashed run")
+    ap.add_argument("--old-csv", action="store_true",
+                    help="write the older trajectory.csv layout (positions and mode only, no velocity/attitude)")
     args = ap.parse_args()
     rng = random.Random(1)
     os.makedirs(os.path.join(args.dir, "report"), exist_ok=True)
@@ -123,12 +192,21 @@ def main():
     rows = _trajectory(rng, args.failed)
     if not args.no_trajectory:
         with open(os.path.join(args.dir, "report", "trajectory.csv"), "w") as f:
-            f.write("t_s,x_true,y_true,z_true,x_est,y_est,z_est,x_ref,y_ref,z_ref,mode\n")
-            for t, true, est, ref, mode in rows:
-                cells = [f"{t:.3f}"] + [_fmt(v) for v in true]
-                cells += [_fmt(None if est is None else v) for v in (est or (None,) * 3)]
-                cells += [_fmt(None if ref is None else v) for v in (ref or (None,) * 3)]
-                f.write(",".join(cells + [mode]) + "\n")
+            # Column order as tasks/report_command.cpp writes it: the newer columns follow mode.
+            header = "t_s,x_true,y_true,z_true,x_est,y_est,z_est,x_ref,y_ref,z_ref,mode"
+            if not args.old_csv:
+                header += (",vx_true,vy_true,vz_true,vx_est,vy_est,vz_est,roll_true_deg,pitch_true_deg,yaw_true_deg,"
+                           "roll_est_deg,pitch_est_deg,yaw_est_deg")
+            f.write(header + "\n")
+
+            def xyz(v):
+                return [_fmt(c) for c in (v or (None,) * 3)]
+
+            for t, true, est, ref, mode, vel, vel_est, att, att_est in rows:
+                cells = [f"{t:.3f}"] + xyz(true) + xyz(est) + xyz(ref) + [mode]
+                if not args.old_csv:
+                    cells += xyz(vel) + xyz(vel_est) + xyz(att) + xyz(att_est)
+                f.write(",".join(cells) + "\n")
 
     sim_time_s = rows[-1][0]
     # Per-task CPU time per step: a log-normal body with a rare slow tail (cache misses,

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: Apache-2.0
 # Plots a `swiftlet report DIR` export as PNGs in DIR/report/: position.png, path.png,
-# errors.png, modes.png (from report/trajectory.csv) and task_exec.png, latency.png (from
-# histograms.json); summary.json only feeds the titles. Standard library + matplotlib (Agg) only,
+# errors.png, modes.png, state.png (from report/trajectory.csv; state.png — estimated vs true
+# position, velocity and attitude with the gap-pass events marked — needs the velocity/attitude
+# columns newer exports append, and is skipped with a note for older ones) and task_exec.png,
+# latency.png (from histograms.json); summary.json only feeds the titles. Standard library + matplotlib (Agg) only,
 # because it runs under Debian's /usr/bin/python3 without a virtualenv.
 # Exit codes: 0 plots written (missing optional inputs are skipped with a note on stderr),
 # 2 missing DIR, nothing to plot, or a malformed input (message names the file and line).
@@ -15,12 +17,18 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")  # headless: called from the C++ CLI, often over ssh or in CI
+import matplotlib.lines  # noqa: E402
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 PROG = "plot_report"
 TRAJ_COLUMNS = ["t_s", "x_true", "y_true", "z_true", "x_est", "y_est", "z_est", "x_ref", "y_ref", "z_ref", "mode"]
+# Appended by newer exports (after mode); all of them or none feed state.png. Angles are Z-Y-X
+# Euler angles of q_WB in degrees.
+STATE_COLUMNS = ["vx_true", "vy_true", "vz_true", "vx_est", "vy_est", "vz_est",
+                 "roll_true_deg", "pitch_true_deg", "yaw_true_deg", "roll_est_deg", "pitch_est_deg", "yaw_est_deg"]
 DPI = 110
 # One colour per kind of signal, the same in every figure, so a reader learns them once.
 C_TRUE, C_EST, C_REF = "#1f77b4", "#ff7f0e", "#2ca02c"
@@ -49,10 +57,22 @@ def load_json(path):
 
 
 class Trajectory:
-    """Columns of trajectory.csv as float arrays (NaN where a cell was empty) plus mode names."""
+    """Columns of trajectory.csv as float arrays (NaN where a cell was empty) plus mode names.
+    vel_*/att_* are None when the CSV predates the velocity/attitude columns; state_missing then
+    names the ones it lacks."""
 
-    def __init__(self, t, true, est, ref, mode):
+    def __init__(self, t, true, est, ref, mode, state=None, state_missing=()):
         self.t, self.true, self.est, self.ref, self.mode = t, true, est, ref, mode
+        self.vel_true, self.vel_est, self.att_true, self.att_est = state if state is not None else (None,) * 4
+        self.state_missing = list(state_missing)
+
+    def has_state(self):
+        return self.vel_true is not None
+
+    def first_time(self, mode):
+        """Time of the first row in `mode`, or None when the run never entered it."""
+        i = next((i for i, m in enumerate(self.mode) if m == mode), None)
+        return None if i is None else float(self.t[i])
 
     def time_span(self):
         """(t_first, t_last), widened when there is a single row so the axes are not singular."""
@@ -87,8 +107,10 @@ def load_trajectory(path):
             if missing:
                 raise InputError(f"{path}:1: header lacks column(s) {', '.join(missing)}; "
                                  f"expected {','.join(TRAJ_COLUMNS)}")
-            idx = {c: header.index(c) for c in TRAJ_COLUMNS}
-            numeric = TRAJ_COLUMNS[:-1]
+            state_missing = [c for c in STATE_COLUMNS if c not in header]
+            has_state = not state_missing
+            idx = {c: header.index(c) for c in TRAJ_COLUMNS + (STATE_COLUMNS if has_state else [])}
+            numeric = TRAJ_COLUMNS[:-1] + (STATE_COLUMNS if has_state else [])
             rows, modes = [], []
             for cells in reader:
                 if not cells:
@@ -116,7 +138,8 @@ def load_trajectory(path):
     if not rows:
         return None
     a = np.array(rows, dtype=float)
-    return Trajectory(a[:, 0], a[:, 1:4], a[:, 4:7], a[:, 7:10], modes)
+    state = (a[:, 10:13], a[:, 13:16], a[:, 16:19], a[:, 19:22]) if has_state else None
+    return Trajectory(a[:, 0], a[:, 1:4], a[:, 4:7], a[:, 7:10], modes, state, state_missing)
 
 
 def check_hist(path, where, h):
@@ -309,6 +332,107 @@ def plot_modes(traj, out, title):
     plt.close(fig)
 
 
+# Gap-pass events state.png marks: (mode whose first sample marks it, label, line style).
+GAP_EVENTS = (("GapApproach", "approach", ":"), ("GapTraverse", "$t_0$, traverse", "--"), ("Recover", "recover", "-."))
+C_EVENT = "0.25"
+
+
+def unwrap_deg(v, like=None):
+    """Angles in degrees made continuous over their finite samples (NaN gaps kept). With `like`,
+    shifted by whole turns so the first sample sits nearest `like` at that time, so the estimate
+    and the truth unwrap onto the same branch even when one starts later than the other."""
+    out = v.copy()
+    ok = np.isfinite(v)
+    if not ok.any():
+        return out
+    out[ok] = np.degrees(np.unwrap(np.radians(v[ok])))
+    if like is not None:
+        i = int(np.argmax(ok))
+        if np.isfinite(like[i]):
+            out[ok] -= 360.0 * round((out[i] - like[i]) / 360.0)
+    return out
+
+
+def plot_state(traj, out, title):
+    """Fig. A.6-style estimate-vs-truth overview: position, velocity and attitude, one axis per
+    panel, with the gap pass's approach start, traverse start t0 and recovery start marked."""
+    yaw_true = unwrap_deg(traj.att_true[:, 2])
+    att_true = np.column_stack([traj.att_true[:, :2], yaw_true])
+    att_est = np.column_stack([traj.att_est[:, :2], unwrap_deg(traj.att_est[:, 2], like=yaw_true)])
+    rows = (("position", traj.true, traj.est, ("x", "y", "z"), "m", 100.0, "cm"),
+            ("velocity", traj.vel_true, traj.vel_est, ("$v_x$", "$v_y$", "$v_z$"), "m/s", 100.0, "cm/s"),
+            ("attitude", att_true, att_est, (r"roll $\phi$", r"pitch $\theta$", r"yaw $\psi$"), "°", 1.0, "°"))
+    events = [(traj.first_time(m), label, ls) for m, label, ls in GAP_EVENTS]
+    events = [e for e in events if e[0] is not None]
+    t_traverse = traj.first_time("GapTraverse")
+    t_recover = traj.first_time("Recover")
+
+    fig = plt.figure(figsize=(14, 8.8), constrained_layout=True)
+    # A thin fourth row holds the shared legend, so the layout engine makes room for it without
+    # widening any one column.
+    gs = fig.add_gridspec(4, 3, height_ratios=[1, 1, 1, 0.07])
+    axes = np.empty((3, 3), dtype=object)
+    for r in range(3):
+        for k in range(3):
+            axes[r, k] = fig.add_subplot(gs[r, k], sharex=axes[0, 0] if (r, k) != (0, 0) else None)
+            if r < 2:
+                axes[r, k].tick_params(labelbottom=False)
+    for r, (what, true, est, names, unit, err_scale, err_unit) in enumerate(rows):
+        for k in range(3):
+            ax = axes[r, k]
+            if t_traverse is not None:
+                # The traverse itself (t0 until recovery begins, or the end of the run).
+                ax.axvspan(t_traverse, t_recover if t_recover is not None and t_recover > t_traverse else traj.t[-1],
+                           color="0.88", lw=0, zorder=0)
+            for t_ev, _, ls in events:
+                ax.axvline(t_ev, color=C_EVENT, lw=1.0, ls=ls, zorder=1)
+            ax.plot(traj.t, true[:, k], color=C_TRUE, lw=1.3, label="ground truth", zorder=3)
+            ax.plot(traj.t, est[:, k], color=C_EST, lw=1.1, ls="--", label="estimate", zorder=4)
+            ax.set_ylabel(f"{names[k]} [{unit}]")
+            ax.grid(True, alpha=0.3)
+            e = rms(est[:, k] - true[:, k]) * err_scale
+            if not math.isnan(e):
+                # A handle-less legend, so 'best' keeps the number off the curves.
+                leg = ax.legend([matplotlib.lines.Line2D([], [], ls="")], [f"RMS est. error {e:.2g} {err_unit}"],
+                                loc="best", fontsize=8, handlelength=0, handletextpad=0, framealpha=0.8,
+                                edgecolor="none", borderpad=0.3)
+                leg.get_texts()[0].set_color("0.3")
+    for ax in axes[0]:
+        # Event labels above the top row, stacked where they would collide (t0 and recover can be
+        # a fraction of a second apart in a 20 s run).
+        t_lo, t_hi = traj.time_span()
+        w_pt = fig.get_figwidth() * 72.0 / 3 * 0.8
+        row_end = []
+        for t_ev, label, _ in events:
+            x = (t_ev - t_lo) / (t_hi - t_lo)
+            plain = label.replace("$t_0$", "t0")
+            row = next((i for i, end in enumerate(row_end) if end < x), len(row_end))
+            if row == len(row_end):
+                row_end.append(-1.0)
+            row_end[row] = x + (len(plain) * 8 * 0.6 + 6) / w_pt
+            ax.annotate(label, xy=(t_ev, 1.0), xycoords=("data", "axes fraction"), xytext=(2, 2 + 11 * row),
+                        textcoords="offset points", fontsize=8, ha="left", va="bottom", color=C_EVENT,
+                        annotation_clip=False)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes[-1, 0].set_xlim(*traj.time_span())
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    for _, label, ls in events:
+        handles.append(matplotlib.lines.Line2D([], [], color=C_EVENT, lw=1.0, ls=ls))
+        labels.append(label)
+    if t_traverse is not None:
+        handles.append(matplotlib.patches.Patch(color="0.88"))
+        labels.append("traverse")
+    leg_ax = fig.add_subplot(gs[3, :])
+    leg_ax.axis("off")
+    leg_ax.legend(handles, labels, loc="center", ncol=len(labels), fontsize=9, frameon=False)
+    what = "gap pass marked" if events else "no gap pass in this run"
+    fig.suptitle(f"Estimated vs ground-truth state (world frame; attitude Z-Y-X Euler, {what})\n{title[0]}",
+                 color=title[1])
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+
+
 # ---------------------------------------------------------------------------------------------
 # Histogram figures
 
@@ -465,12 +589,17 @@ def main(argv):
 
     if traj is None:
         why = "not found (run was not recorded)" if not have_traj else "has no data rows"
-        note(f"{traj_path} {why}; skipping position.png, path.png, errors.png, modes.png")
+        note(f"{traj_path} {why}; skipping position.png, path.png, errors.png, modes.png, state.png")
     else:
         emit("position.png", plot_position, traj)
         emit("path.png", plot_path, traj)
         emit("errors.png", plot_errors, traj)
         emit("modes.png", plot_modes, traj)
+        if traj.has_state():
+            emit("state.png", plot_state, traj)
+        else:
+            note(f"{traj_path}: older export without velocity/attitude (lacks {', '.join(traj.state_missing)}); "
+                 "skipping state.png (re-run `swiftlet report` to get it)")
     if hist is None:
         note(f"{hist_path} not found; skipping task_exec.png, latency.png")
     else:
