@@ -20,6 +20,7 @@ landing:
     limits:
       f_max_mps2: 15.0      # T/W 1.85 gives 18.1 m/s²; keep a margin for the controller
   platform_ekf:
+    sigma_z_m: 0.02                 # detections are within 1 cm of the truth from 1 to 6 m (/detection)
     sigma_omega_rw: 0.1             # steady turns and lines
     maneuver_sigma_omega_rw: 5.0    # the figure-eight flips its turn rate at the crossing (IMM)
 platform:                 # from (-12, 0) along +x: line; circle about (-12, 6); figure-eight lobes about (-12, ±6)

@@ -210,9 +210,11 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         off_pad = beam_below && hit_W.z() < pad.p_W.z() - params_.off_pad_range_m;
       }
       const bool turning = ekf_.maneuver_probability() > params_.land_max_maneuver_prob;
-      if (((unseen_s > params_.land_lost_s || turning) && above_pad_m > params_.blind_height_m) || off_pad) {
-        // The pad has not been seen for too long to trust its prediction, it has started to
-        // manoeuvre, or the rangefinder says it is not below: climb back and track.
+      if ((unseen_s > params_.land_lost_s && above_pad_m > params_.blind_height_m) || turning || off_pad) {
+        // The pad has not been seen for too long to trust its prediction (expected below
+        // blind_height_m, where the tags outgrow the view), the last detections say it has started
+        // to manoeuvre (at any height: that is what the blind end of the descent cannot follow),
+        // or the rangefinder says it is not below: climb back and track.
         executing_.reset();
         matched_since_ns_ = -1;
         clock_.enter(msg::MissionMode::Track, t_ns);

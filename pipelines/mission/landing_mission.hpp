@@ -9,8 +9,8 @@
 //          the pad is not seen for lost_s)
 //        → Land (above the pad with matched velocity for land_hold_s: descend at a fixed speed
 //          while following the pad's predicted motion in x, y; back to Track if the pad has not
-//          been seen for land_lost_s, or the platform EKF sees it manoeuvre, while still above
-//          blind_height_m)
+//          been seen for land_lost_s while still above blind_height_m, or the platform EKF
+//          sees it manoeuvre)
 //        → Landed (motors off once the rangefinder reads below touchdown_range_m).
 #pragma once
 #include <cstdint>
@@ -59,8 +59,8 @@ struct LandingMissionParams {
   double off_pad_beam_offset_m = 0.5;
   // A pad that starts to turn differently (the platform IMM's manoeuvre probability above this)
   // moves away from its prediction faster than the descent can follow: do not start the descent,
-  // and abort it above blind_height_m. 1 disables the check.
-  double land_max_maneuver_prob = 0.5;
+  // and abort it (at any height). 1 disables the check.
+  double land_max_maneuver_prob = 0.2;
   planning::LandingPlannerParams planner;
   estimation::PlatformEkfParams platform_ekf;
 
