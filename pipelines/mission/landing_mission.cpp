@@ -61,9 +61,9 @@ void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
 // How far the approach still is, in [0, 1]: 1 while far from the pad (beyond approach_far_m) or
 // after losing sight of it, 0 once within approach_near_m, linear in between. It sets the aim
 // height (exploration height → track_height_m) and the planner's urgency.
-double LandingMission::approach(const msg::StateEstimate& x, int64_t t_ns) const {
-  if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.climb_after_s) return 1.0;
-  const estimation::PlatformPrediction now = ekf_.predict(t_ns);
+double LandingMission::approach(const msg::StateEstimate& x, const estimation::PlatformPrediction& now,
+                                int64_t t_ns) const {
+  if (unseen_s(t_ns) > params_.climb_after_s) return 1.0;
   const double d = (x.p_WB.head<2>() - now.p_W.head<2>()).norm();
   const double span = std::max(params_.approach_far_m - params_.approach_near_m, 1e-6);
   return std::clamp((d - params_.approach_near_m) / span, 0.0, 1.0);
@@ -74,14 +74,15 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
     // Seen, but not again long enough for the platform EKF to start (a glimpse at the edge of the
     // wide lens, 10 m off): head for the sighting at the exploration height instead of flying on
     // along the exploration row. Usually the next frames initialize the EKF: keep the reference.
-    if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 <= params_.climb_after_s) return;
+    if (unseen_s(t_ns) <= params_.climb_after_s) return;
     const Eigen::Vector3d there(last_detection_W_.x(), last_detection_W_.y(), explore_z_W_);
     const Eigen::Vector3d heading_to = msg::sample(ref_, segment_end_ns_).p_W;
     if ((heading_to - there).head<2>().norm() > 1.0) fly_to(msg::sample(ref_, t_ns).p_W, there, t_ns);
     return;
   }
-  const double far = approach(x, t_ns);
-  const double high = std::max(explore_z_W_ - ekf_.predict(t_ns).p_W.z(), params_.track_height_m);
+  const estimation::PlatformPrediction now = ekf_.predict(t_ns);
+  const double far = approach(x, now, t_ns);
+  const double high = std::max(explore_z_W_ - now.p_W.z(), params_.track_height_m);
   const double h = params_.track_height_m + far * (high - params_.track_height_m);
   const msg::ReferenceState r = msg::sample(ref_, t_ns);
   planning::AxisState3 from;
@@ -103,7 +104,6 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
     ++replans_;
   }
   // Above the pad, matched (F.2.6): time to land.
-  const estimation::PlatformPrediction now = ekf_.predict(t_ns);
   const bool above = (x.p_WB.head<2>() - now.p_W.head<2>()).norm() < params_.land_xy_tol_m &&
                      x.p_WB.z() - now.p_W.z() < params_.track_height_m + 0.5;
   const bool matched = (x.v_WB.head<2>() - now.v_W.head<2>()).norm() < params_.land_vel_tol_mps &&
@@ -121,8 +121,7 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
 
 // The descent reference for the next second: the pad's predicted motion in x, y (quadratic:
 // position, velocity, acceleration now), the height above it falling at descent_speed_mps.
-void LandingMission::descend(int64_t t_ns) {
-  const estimation::PlatformPrediction p = ekf_.predict(t_ns);
+void LandingMission::descend(const estimation::PlatformPrediction& p, int64_t t_ns) {
   const double t_land = clock_.in_mode_s(t_ns);
   const double h = descent_z0_ - params_.descent_speed_mps * t_land;
   msg::ReferenceSegment seg;
@@ -165,7 +164,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       }
       break;
     case msg::MissionMode::Explore:
-      if (seen && static_cast<double>(t_ns - last_detection_ns_) * 1e-9 < params_.lost_s) {
+      if (seen && unseen_s(t_ns) < params_.lost_s) {
         executing_.reset();
         clock_.enter(msg::MissionMode::Track, t_ns);
         track(x, t_ns);
@@ -174,7 +173,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       }
       break;
     case msg::MissionMode::Track:
-      if (static_cast<double>(t_ns - last_detection_ns_) * 1e-9 > params_.lost_s) {
+      if (unseen_s(t_ns) > params_.lost_s) {
         // Lost: first search at the exploration height where the platform's prediction puts it
         // by the time the vehicle gets there, then resume the lawnmower from the nearest row end.
         const Eigen::Vector3d here = msg::sample(ref_, t_ns).p_W;
@@ -197,7 +196,6 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
       }
       break;
     case msg::MissionMode::Land: {
-      const double unseen_s = static_cast<double>(t_ns - last_detection_ns_) * 1e-9;
       const estimation::PlatformPrediction pad = ekf_.predict(t_ns);
       const double above_pad_m = x.p_WB.z() - pad.p_W.z();
       bool off_pad = false;
@@ -210,7 +208,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         off_pad = beam_below && hit_W.z() < pad.p_W.z() - params_.off_pad_range_m;
       }
       const bool turning = ekf_.maneuver_probability() > params_.land_max_maneuver_prob;
-      if ((unseen_s > params_.land_lost_s && above_pad_m > params_.blind_height_m) || turning || off_pad) {
+      if ((unseen_s(t_ns) > params_.land_lost_s && above_pad_m > params_.blind_height_m) || turning || off_pad) {
         // The pad has not been seen for too long to trust its prediction (expected below
         // blind_height_m, where the tags outgrow the view), the last detections say it has started
         // to manoeuvre (at any height: that is what the blind end of the descent cannot follow),
@@ -221,7 +219,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         track(x, t_ns);
         break;
       }
-      descend(t_ns);
+      descend(pad, t_ns);
       // The rangefinder decides (F.2.6); without a valid reading, the estimate above the pad.
       const bool low = range_.valid ? range_.range_m < params_.touchdown_range_m : above_pad_m < params_.touchdown_range_m;
       if (low) {

@@ -119,8 +119,10 @@ class LandingMission final : public Mission {
   void fly_to(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int64_t t_ns);
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);
   void track(const msg::StateEstimate& x, int64_t t_ns);
-  double approach(const msg::StateEstimate& x, int64_t t_ns) const;
-  void descend(int64_t t_ns);
+  double approach(const msg::StateEstimate& x, const estimation::PlatformPrediction& now, int64_t t_ns) const;
+  // Time since the last accepted detection, s.
+  double unseen_s(int64_t t_ns) const { return static_cast<double>(t_ns - last_detection_ns_) * 1e-9; }
+  void descend(const estimation::PlatformPrediction& p, int64_t t_ns);
 
   LandingMissionParams params_;
   planning::LandingPlanner planner_;

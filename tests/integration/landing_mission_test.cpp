@@ -9,12 +9,17 @@
 namespace swiftlet::testing {
 namespace {
 
+// Flies `landing` with `args` into a fresh directory: its summary, or null if the run failed.
+nlohmann::json fly(const std::string& name, const std::string& args) {
+  const auto dir = fresh_dir(name);
+  const RunResult r = run_swiftlet("sim landing " + args + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return r.exit_code == 0 ? read_json(dir / "summary.json") : nlohmann::json();
+}
+
 TEST(LandingMission, LandsOnAPadDrivingALineAt1p2mps) {
-  const auto dir = fresh_dir("landing_line");
-  const RunResult r = run_swiftlet("sim landing --seed 1 --set platform.path=line --set platform.speed_mps=1.2 --out " +
-                                   dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto s = read_json(dir / "summary.json");
+  const auto s = fly("landing_line", "--seed 1 --set platform.path=line --set platform.speed_mps=1.2");
+  ASSERT_FALSE(s.is_null());
   const auto& m = s["metrics"];
   EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
   EXPECT_EQ(m["platform_path"].get<std::string>(), "line");
@@ -31,11 +36,8 @@ TEST(LandingMission, LandsOnAPadDrivingALineAt1p2mps) {
 // The thesis' hardest case (Fig. F.7): the pad drives a figure-eight at 4.2 m/s, so its turn rate
 // flips sign at every crossing. The seed sets the platform's start and heading (3 m, ±30°).
 TEST(LandingMission, LandsOnAPadDrivingAFigureEightAt4p2mps) {
-  const auto dir = fresh_dir("landing_figure8");
-  const RunResult r = run_swiftlet("sim landing --seed 4 --set platform.path=figure8 --set platform.speed_mps=4.2 --out " +
-                                   dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto s = read_json(dir / "summary.json");
+  const auto s = fly("landing_figure8", "--seed 4 --set platform.path=figure8 --set platform.speed_mps=4.2");
+  ASSERT_FALSE(s.is_null());
   const auto& m = s["metrics"];
   EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
   EXPECT_EQ(m["platform_path"].get<std::string>(), "figure8");
@@ -48,11 +50,9 @@ TEST(LandingMission, LandsOnAPadDrivingAFigureEightAt4p2mps) {
 // A forced 2 s camera blackout while tracking (fault.detection_gap_s): the platform EKF's
 // prediction carries the vehicle through it, and it still lands on the pad.
 TEST(LandingMission, LandsThroughAForcedTwoSecondDetectionGap) {
-  const auto dir = fresh_dir("landing_gap");
-  const RunResult r = run_swiftlet("sim landing --seed 1 --set platform.path=line --set platform.speed_mps=4.2 "
-                                   "--set fault.detection_gap_s=2 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto s = read_json(dir / "summary.json");
+  const auto s = fly("landing_gap", "--seed 1 --set platform.path=line --set platform.speed_mps=4.2 "
+                                    "--set fault.detection_gap_s=2");
+  ASSERT_FALSE(s.is_null());
   const auto& m = s["metrics"];
   EXPECT_TRUE(s["success"].get<bool>()) << s["failure_reason"];
   EXPECT_EQ(m["frames_blacked_out"].get<int>(), 40);  // 2 s of 20 Hz frames never reached the detector
