@@ -9,6 +9,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SWIFTLET_WERROR "Treat warnings as errors" OFF)
 option(SWIFTLET_BUILD_TESTS "Build tests and benchmarks" ON)
+# OFF: the onboard build — the flight graph and the run/replay/detect/report commands without
+# Simbody or the renderer.
+option(SWIFTLET_SIM "Build the simulator (Simbody plant, renderer, `swiftlet sim`)" ON)
 
 add_library(swiftlet_warnings INTERFACE)
 target_compile_options(swiftlet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
@@ -21,20 +24,25 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(Simbody REQUIRED)
+if(SWIFTLET_SIM)
+  find_package(Simbody REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 # Cameras: OpenCV for image I/O, PnP and the gap detector's edge/contour steps; the AprilTag
 # library (Debian libapriltag) for tag detection and the pad's tag texture.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 find_package(apriltag REQUIRED)
 
-# Folders are libraries; the dependency rule of DESIGN §2 is enforced by what each links:
-# pipelines -> core_msg only; drivers, sim -> core; tasks -> everything below it.
+# Folders are libraries; the layers (tests/layers/check_layers.py) are what each links:
+# pipelines -> core/msg; drivers -> core; tasks (flight) -> pipelines, core, drivers;
+# sim -> tasks and below; tasks/cli (the swiftlet executable) -> everything.
 add_subdirectory(core)
 add_subdirectory(pipelines)
 add_subdirectory(drivers)
-add_subdirectory(sim)
 add_subdirectory(tasks)
+if(SWIFTLET_SIM)
+  add_subdirectory(sim)
+endif()
 
 if(SWIFTLET_BUILD_TESTS)
   enable_testing()

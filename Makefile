@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test bench campaign campaign-landing campaign-pampc clean
+.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc clean
 
 all: build
 
@@ -22,10 +22,18 @@ build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
 sim: build
-	$(BUILD)/tasks/swiftlet sim $(MISSION) --seed $(SEED) --out $(OUT)
+	$(BUILD)/bin/swiftlet sim $(MISSION) --seed $(SEED) --out $(OUT)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# The onboard build (SWIFTLET_SIM=OFF): the flight graph and the run/replay/detect/report commands
+# without Simbody or the renderer, with the tests that need no simulator (one checks with ldd that
+# nothing of Simbody is linked).
+flight-test: deps
+	cmake --preset flight
+	cmake --build build/flight -j$(JOBS)
+	cd build/flight && ctest --output-on-failure -j$(JOBS)
 
 bench: build
 	$(BUILD)/tests/swiftlet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -36,11 +44,11 @@ clean:
 # Monte-Carlo sweeps (not CI): 20 seeds at each gap inclination of the acceptance tables, in
 # camera mode (issue 06, >= 90 %) and oracle mode (issue 03, >= 95 %).
 campaign: build
-	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-gap \
+	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-gap \
 	  --vary "gap.roll_deg=0,gap.pitch_deg=0" --vary "gap.roll_deg=20,gap.pitch_deg=0" \
 	  --vary "gap.roll_deg=45,gap.pitch_deg=0" --vary "gap.roll_deg=30,gap.pitch_deg=30" \
 	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m,detection_rate,pose_err_m_mean --min-success 0.90
-	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-gap-oracle \
+	python3 tools/campaign.py gap --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-gap-oracle \
 	  --vary "perception.mode=oracle,gap.roll_deg=0,gap.pitch_deg=0" --vary "perception.mode=oracle,gap.roll_deg=20,gap.pitch_deg=0" \
 	  --vary "perception.mode=oracle,gap.roll_deg=45,gap.pitch_deg=0" --vary "perception.mode=oracle,gap.roll_deg=30,gap.pitch_deg=30" \
 	  --metrics pos_err_at_gap_m,vel_err_at_gap_mps,min_clearance_m --min-success 0.95
@@ -48,14 +56,14 @@ campaign: build
 # Issue 05's sweep: 20 seeds (each seed also jitters the platform's start and heading) for each
 # platform path and speed, without and with a forced 2 s detection gap while tracking.
 campaign-landing: build
-	python3 tools/campaign.py landing --seeds 20 --binary $(BUILD)/tasks/swiftlet --out out/campaign-landing \
+	python3 tools/campaign.py landing --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-landing \
 	  $(foreach g,0 2,$(foreach p,line circle figure8,$(foreach v,1.2 2.5 4.2,--vary "platform.path=$(p),platform.speed_mps=$(v),fault.detection_gap_s=$(g)"))) \
 	  --metrics touchdown_err_m,time_to_land_s,detection_dropout_frac --min-success 0.95
 
 # PAMPC experiments (B.5.2), perception-aware vs baseline.
 campaign-pampc: build
 	for m in pampc_circle pampc_hover_to_hover pampc_darkness; do \
-	  python3 tools/campaign.py $$m --seeds 10 --binary $(BUILD)/tasks/swiftlet --out out/campaign-$$m \
+	  python3 tools/campaign.py $$m --seeds 10 --binary $(BUILD)/bin/swiftlet --out out/campaign-$$m \
 	    --vary "mpc.perception_weight=1" --vary "mpc.perception_weight=0" \
 	    --metrics poi_visible_frac,poi_center_err_px_rms,pos_err_rms_m,max_pitch_deg,max_climb_m,vio_degraded_frac || exit 1; \
 	done

@@ -4,6 +4,7 @@
 // types and out-of-range values. Missing keys keep the struct's documented default.
 #pragma once
 #include <array>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -35,6 +36,9 @@ struct ParamOrigins {
     return file;
   }
 };
+
+// What a Params struct's valid() hook reports to: report(key, what), key relative to the struct.
+using ParamReport = std::function<void(const std::string& key, const std::string& what)>;
 
 class YamlParamReader {
  public:
@@ -110,6 +114,17 @@ class YamlParamReader {
     YamlParamReader child(lookup(key), prefix_ + key + ".", origins_, errors_);
     sub.visit(child);
     child.finish();
+    child.check(sub);
+  }
+
+  // The cross-check hook of the Params protocol: a struct with `void valid(R& report) const`
+  // reports values that pass each range but not together, as report("key", "what").
+  template <class P>
+  void check(const P& params) {
+    if constexpr (requires(ParamReport& r) { params.valid(r); }) {
+      ParamReport report = [this](const std::string& key, const std::string& what) { error(prefix_ + key, what); };
+      params.valid(report);
+    }
   }
 
   // Reports keys present in the YAML that the struct did not ask for.
@@ -200,6 +215,7 @@ void read_params(const YAML::Node& root, const ParamOrigins& origins, P& params,
   YamlParamReader reader(root, prefix, origins, errors);
   params.visit(reader);
   reader.finish();
+  reader.check(params);
 }
 
 // Applies one `key.path=value` override (value parsed as YAML) into `root`, recording its origin.

@@ -67,6 +67,21 @@ const TaskStats* RuntimeBase::stats(const std::string& task_name) const {
   return nullptr;
 }
 
+int64_t RuntimeBase::execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns) {
+  Tick tick{now_ns, e.has_run ? now_ns - e.last_run_ns : 0, e.stats.runs};
+  trace::TaskTrace& tr = e.task->task_trace();
+  if (tr.active()) tr.begin_slice(wall_start_ns);
+  e.task->step(tick);
+  const int64_t wall_end_ns = monotonic_now_ns();
+  if (tr.active()) tr.end_slice(wall_end_ns);
+  e.stats.exec_ns.record(wall_end_ns - wall_start_ns);
+  e.stats.lateness_ns.record(lateness_ns);
+  ++e.stats.runs;
+  e.last_run_ns = now_ns;
+  e.has_run = true;
+  return wall_end_ns;
+}
+
 // ---------------------------------------------------------------------------------------------
 LockstepRuntime::LockstepRuntime(VirtualClock& clock, int64_t base_tick_ns)
     : RuntimeBase(base_tick_ns), clock_(clock), next_tick_ns_(clock.now_ns()) {}
@@ -77,19 +92,8 @@ LockstepRuntime::LockstepRuntime(VirtualClock& clock, int64_t base_tick_ns)
 // the whole tick also used more CPU time than that budget (thread CPU time is read once per tick
 // rather than per task: it is a system call costing ~1 µs here).
 int64_t LockstepRuntime::run_entry(Entry& e, int64_t t_ns) {
-  Tick tick{t_ns, e.has_run ? t_ns - e.last_run_ns : 0, e.stats.runs};
-  trace::TaskTrace& tr = e.task->task_trace();
   const int64_t w0 = monotonic_now_ns();
-  if (tr.active()) tr.begin_slice(w0);
-  e.task->step(tick);
-  const int64_t w1 = monotonic_now_ns();
-  if (tr.active()) tr.end_slice(w1);
-  const int64_t exec = w1 - w0;
-  e.stats.exec_ns.record(exec);
-  e.stats.lateness_ns.record(0);
-  ++e.stats.runs;
-  e.last_run_ns = t_ns;
-  e.has_run = true;
+  const int64_t exec = execute(e, t_ns, w0, 0) - w0;
   const int64_t budget = budget_of(e.task->spec());
   return budget > 0 && exec > budget ? budget : 0;
 }
@@ -170,25 +174,13 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
   const auto& p = std::get<Periodic>(e.task->spec().trigger);
   const int64_t budget = budget_of(e.task->spec());
   int64_t release = start_abs_ns + p.offset_ns;
-  trace::TaskTrace& tr = e.task->task_trace();
   while (!done_.load(std::memory_order_relaxed) && release < end_abs_ns) {
     const timespec ts = to_timespec(release);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     const int64_t wake = monotonic_now_ns();
-    const int64_t now = wake - clock_.epoch_ns();
-    Tick tick{now, e.has_run ? now - e.last_run_ns : 0, e.stats.runs};
-    // The slice reuses the wake and end timestamps the statistics take anyway.
-    if (tr.active()) tr.begin_slice(wake);
-    e.task->step(tick);
-    const int64_t end = monotonic_now_ns();
-    if (tr.active()) tr.end_slice(end);
-    e.stats.lateness_ns.record(wake - release);
-    e.stats.exec_ns.record(end - wake);
+    const int64_t end = execute(e, wake - clock_.epoch_ns(), wake, wake - release);
     if (end - wake > budget) ++e.stats.overruns;
-    ++e.stats.runs;
-    e.last_run_ns = now;
-    e.has_run = true;
     release += p.period_ns;
     if (end > release) {  // skip releases that already passed rather than bursting
       const int64_t last = std::min(end, end_abs_ns);
@@ -201,7 +193,6 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
 
 void RealtimeRuntime::run_on_data(Entry& e, int64_t end_abs_ns) {
   const int64_t budget = budget_of(e.task->spec());
-  trace::TaskTrace& tr = e.task->task_trace();
   while (!done_.load(std::memory_order_relaxed) && monotonic_now_ns() < end_abs_ns) {
     const uint32_t seen = e.task->wakeup().generation();
     if (!e.task->has_input()) {
@@ -212,19 +203,8 @@ void RealtimeRuntime::run_on_data(Entry& e, int64_t end_abs_ns) {
       continue;
     }
     const int64_t wake = monotonic_now_ns();
-    const int64_t now = wake - clock_.epoch_ns();
-    Tick tick{now, e.has_run ? now - e.last_run_ns : 0, e.stats.runs};
-    if (tr.active()) tr.begin_slice(wake);
-    e.task->step(tick);
-    const int64_t end = monotonic_now_ns();
-    if (tr.active()) tr.end_slice(end);
-    const int64_t exec = end - wake;
-    e.stats.exec_ns.record(exec);
-    e.stats.lateness_ns.record(0);
+    const int64_t exec = execute(e, wake - clock_.epoch_ns(), wake, 0) - wake;
     if (budget > 0 && exec > budget) ++e.stats.overruns;
-    ++e.stats.runs;
-    e.last_run_ns = now;
-    e.has_run = true;
   }
 }
 

@@ -41,6 +41,10 @@ class RuntimeBase {
 
  protected:
   std::vector<Entry>& mutable_entries() { return entries_; }
+  // One step of a task at its time now_ns, started at wall time wall_start_ns (the trace slice
+  // begins there), with its lateness: the statistics and trace slice every runtime keeps.
+  // Returns the wall time at the step's end.
+  static int64_t execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns);
 
  private:
   void attach_trace(Task& task);

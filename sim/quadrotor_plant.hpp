@@ -38,6 +38,9 @@ struct PlantParams {
     v.num("gear_length_m", gear_length_m, 0.0, 1.0, "landing-gear length below the body, m");
     v.num("step_s", step_s, 1.0e-5, 1.0e-2, "integration step, s");
   }
+  template <class R> void valid(R& report) const {
+    if (step_s != 1e-3) report("step_s", "must be 0.001 (the plant task runs on the 1 kHz base tick)");
+  }
 };
 
 class QuadrotorPlant {

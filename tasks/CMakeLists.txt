@@ -1,10 +1,8 @@
-file(GLOB TASK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM TASK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(swiftlet_tasks STATIC ${TASK_SOURCES} ${PROJECT_SOURCE_DIR}/core/msg/header.hpp)
-set_target_properties(swiftlet_tasks PROPERTIES LINKER_LANGUAGE CXX)
-target_link_libraries(swiftlet_tasks PUBLIC swiftlet_core swiftlet_pipelines swiftlet_drivers swiftlet_sim
-                      nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE swiftlet_warnings)
-target_compile_definitions(swiftlet_tasks PRIVATE SWIFTLET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           SWIFTLET_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
-add_executable(swiftlet main.cpp)
-target_link_libraries(swiftlet PRIVATE swiftlet_tasks swiftlet_warnings)
+# The flight layer: tasks, the flight graph and its configuration, the mission kits. It sees
+# core, pipelines and the driver interfaces only (tests/layers/check_layers.py).
+file(GLOB TASK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/missions/*.cpp)
+add_library(swiftlet_tasks STATIC ${TASK_SOURCES})
+target_link_libraries(swiftlet_tasks PUBLIC swiftlet_core swiftlet_pipelines swiftlet_drivers
+                      nlohmann_json::nlohmann_json PRIVATE swiftlet_warnings)
+
+add_subdirectory(cli)

@@ -29,12 +29,9 @@ void EkfTask::step(const Tick& tick) {
   if (fresh) trace_stage(stage_ekf_, last_imu_.trace_id);
   msg::StateEstimate x = ekf_.estimate();
   x.header.stamp_ns = ekf_.initialized() ? x.header.stamp_ns : tick.now_ns;
-  x.header.seq = seq_++;
-  x.header.trace_id = last_imu_.trace_id;
-  x.header.wall_ns = last_imu_.wall_ns;
-  for (auto* ch : out_) ch->push(x);
-  if (fresh && last_imu_.wall_ns > 0) latency_.record(monotonic_now_ns() - last_imu_.wall_ns);
-  if (rec_ != nullptr) rec_->push(tick.now_ns, x);
+  continue_trace(x.header, last_imu_);
+  out_.publish(tick.now_ns, x);
+  if (fresh) record_latency(latency_, last_imu_);
 }
 
 }  // namespace swiftlet::tasks

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/publisher.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
@@ -30,21 +31,19 @@ class EkfTask final : public Task {
       : ekf_(ekf), in_(in), out_(std::move(out)), latency_(imu_to_estimate_ns) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
-  void record_to(Recorder::Topic<msg::StateEstimate>* topic) { rec_ = topic; }
+  void record_to(Recorder::Topic<msg::StateEstimate>* topic) { out_.record_to(topic); }
   uint64_t vio_poses_dropped() const { return vio_dropped_; }
 
  private:
   TaskSpec spec_{"ekf", Periodic{4 * kNsPerMs, 0}, 80, -1, 0};
   estimation::Ekf& ekf_;
   Inputs in_;
-  std::vector<Channel<msg::StateEstimate>*> out_;
+  Publisher<msg::StateEstimate> out_;
   Histogram& latency_;
   const uint16_t stage_ekf_ = trace_name("ekf");
-  uint64_t seq_ = 0;
   msg::Header last_imu_;
   msg::MissionMode mode_ = msg::MissionMode::Idle;
   uint64_t vio_dropped_ = 0;
-  Recorder::Topic<msg::StateEstimate>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -3,9 +3,12 @@
 
 #include <stdexcept>
 
+#include "tasks/mission_kit.hpp"
+
 namespace swiftlet::tasks {
 
-FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
+FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder) {
+  const MissionNeeds needs = cfg.kit->needs != nullptr ? cfg.kit->needs(cfg) : MissionNeeds{};
   auto& imu_ekf = channels_.make<msg::ImuSample>("imu->ekf", 64);
   auto& imu_rate = channels_.make<msg::ImuSample>("imu->rate_loop", 16);
   auto& pose_ekf = channels_.make<msg::PoseMeasurement>("pose->ekf", 16);
@@ -14,16 +17,15 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   auto& est_mission = channels_.make<msg::StateEstimate>("ekf->mission", 8);
   auto& cmd_rate = channels_.make<msg::RateThrustCommand>("controller->rate_loop", 8);
   auto& ref_ctrl = channels_.make<msg::ReferenceSegment>("mission->controller", 8);
-  const bool landing = cfg.mission == "landing";
-  if (landing && (b.frames == nullptr || b.range == nullptr)) {
-    throw std::runtime_error("landing: needs the down camera's frames and a rangefinder");
-  }
-  Channel<msg::StateEstimate>* est_tag = landing ? &channels_.make<msg::StateEstimate>("ekf->tag_detector", 32) : nullptr;
+  const bool tags = needs.tag_detector;
+  if (tags && b.frames == nullptr) throw std::runtime_error(cfg.mission + ": needs the down camera's frames");
+  if (needs.rangefinder && b.range == nullptr) throw std::runtime_error(cfg.mission + ": needs a rangefinder");
+  Channel<msg::StateEstimate>* est_tag = tags ? &channels_.make<msg::StateEstimate>("ekf->tag_detector", 32) : nullptr;
   Channel<msg::TargetDetection>* det_mission =
-      landing ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
-  Channel<msg::RangeSample>* range_mission = landing ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
-  const bool gap_camera = cfg.mission == "gap" && cfg.perception.mode == PerceptionParams::Mode::Camera;
-  if (gap_camera && b.frames == nullptr) throw std::runtime_error("gap (camera mode): needs the forward camera's frames");
+      tags ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
+  Channel<msg::RangeSample>* range_mission = needs.rangefinder ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
+  const bool gap_camera = needs.gap_detector;
+  if (gap_camera && b.frames == nullptr) throw std::runtime_error(cfg.mission + ": needs the forward camera's frames");
   Channel<msg::PoseMeasurement>* pose_gap =
       gap_camera ? &channels_.make<msg::PoseMeasurement>("gap_detector->ekf", 16) : nullptr;
   Channel<msg::MissionStatus>* status_ekf =
@@ -36,7 +38,7 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
 
   SensorIoTask::Outputs io_out{{&imu_ekf, &imu_rate}, {&pose_ekf}, {}};
   if (range_mission != nullptr) io_out.range.push_back(range_mission);
-  sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, std::move(io_out), landing ? b.range : nullptr);
+  sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, std::move(io_out), needs.rangefinder ? b.range : nullptr);
   rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate},
                                               b.motors, imu_to_motor_ns);
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
@@ -61,31 +63,15 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
   if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
   if (status_ekf != nullptr) mission_out.status.push_back(status_ekf);
-  if (cfg.mission == "gap") {
-    mission_logic_ = std::make_unique<mission::GapMission>(cfg.gap_mission, cfg.gap);
-  } else if (cfg.mission == "pampc_circle") {
-    mission_logic_ = std::make_unique<mission::PampcCircleMission>(cfg.circle);
-  } else if (cfg.mission == "pampc_hover_to_hover") {
-    mission_logic_ = std::make_unique<mission::PampcHoverToHoverMission>(cfg.hover_to_hover);
-  } else if (cfg.mission == "pampc_darkness") {
-    mission_logic_ = std::make_unique<mission::PampcDarknessMission>(cfg.darkness);
-  } else if (cfg.mission == "track") {
-    mission_logic_ = std::make_unique<mission::TrackMission>(cfg.track, cfg.track_trajectory);
-  } else if (landing) {
-    mission_logic_ = std::make_unique<mission::LandingMission>(cfg.landing);
-  } else {
-    mission_logic_ = std::make_unique<mission::HoverMission>(cfg.hover);
-  }
-  if (landing) {
-    mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
-                                             MissionTask::SensorInputs{det_mission, range_mission});
+  mission_logic_ = cfg.kit->make(cfg);
+  mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
+                                           MissionTask::SensorInputs{det_mission, range_mission});
+  if (tags) {
     tag_detector_ = std::make_unique<perception::TagDetector>(cfg.tag_detector);
     std::vector<Channel<msg::TargetDetection>*> det_out{det_mission};
     if (b.detection_observer != nullptr) det_out.push_back(b.detection_observer);
     tag_task_ = std::make_unique<TagDetectorTask>(*tag_detector_, cfg.tag_pose, cfg.vehicle.camera, *b.frames, *est_tag,
                                                   std::move(det_out));
-  } else {
-    mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out);
   }
   if (gap_camera) {
     gap_detector_ = std::make_unique<perception::GapDetector>(cfg.gap_detector, cfg.vehicle.camera, cfg.gap);
@@ -99,7 +85,7 @@ FlightGraph::FlightGraph(const SimConfig& cfg, Bindings b, Recorder* recorder) {
     // Capacities cover a 20 ms recorder period at the producers' rates with margin.
     sensor_io_->record_to(&recorder->add_topic<msg::ImuSample>("/imu", 256),
                           &recorder->add_topic<msg::PoseMeasurement>("/pose", 32),
-                          landing ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
+                          needs.rangefinder ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
     if (tag_task_) tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8));
     if (gap_task_) gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8));
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));

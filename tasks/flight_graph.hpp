@@ -6,6 +6,7 @@
 //                                              ekf ─estimate→ mission ─reference→ controller
 //   frames → tag_detector ─pad→ mission (landing);  frames → gap_detector ─pose→ ekf (gap, camera mode)
 //
+// Which optional parts exist is the mission kit's answer (MissionKit::needs), never its name.
 // All channels and pipelines are allocated here, once; tasks hold references. The world around it
 // (plant + scorer in sim, the log in replay, drivers onboard) binds the driver interfaces and may
 // observe the mission's references and modes through extra channels.
@@ -27,7 +28,7 @@
 #include "tasks/mission_task.hpp"
 #include "tasks/rate_loop_task.hpp"
 #include "tasks/sensor_io_task.hpp"
-#include "tasks/sim_config.hpp"
+#include "tasks/flight_config.hpp"
 #include "tasks/tag_detector_task.hpp"
 
 namespace swiftlet::tasks {
@@ -49,7 +50,7 @@ class FlightGraph {
     Channel<msg::PoseMeasurement>* gap_pose_observer = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
-  FlightGraph(const SimConfig& cfg, Bindings bindings, Recorder* recorder);
+  FlightGraph(const FlightConfig& cfg, Bindings bindings, Recorder* recorder);
   ~FlightGraph();
 
   void add_to(RuntimeBase& runtime);

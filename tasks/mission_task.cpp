@@ -7,27 +7,24 @@ namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
   estimate_in_.pop_latest(estimate_);
+  size_t n_det = 0, n_range = 0;
   if (sensors_.detections != nullptr) {
-    msg::TargetDetection d;
-    while (sensors_.detections->pop(d)) mission_.on_detection(d);
+    while (n_det < kMaxPerStep && sensors_.detections->pop(detections_[n_det])) ++n_det;
   }
   if (sensors_.range != nullptr) {
-    msg::RangeSample r;
-    while (sensors_.range->pop(r)) mission_.on_range(r);
+    while (n_range < kMaxPerStep && sensors_.range->pop(ranges_[n_range])) ++n_range;
   }
-  const mission::Mission::Output o = mission_.step(estimate_, tick.now_ns);
+  const mission::Mission::Output o = mission_.step(
+      {.estimate = estimate_, .detections = {detections_.data(), n_det}, .ranges = {ranges_.data(), n_range}},
+      tick.now_ns);
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
-  ref.header.seq = seq_;
   msg::MissionStatus status;
   status.header.stamp_ns = tick.now_ns;
-  status.header.seq = seq_++;
   status.mode = o.mode;
   status.done = o.done;
-  for (auto* ch : out_.reference) ch->push(ref);
-  for (auto* ch : out_.status) ch->push(status);
-  if (rec_status_ != nullptr) rec_status_->push(tick.now_ns, status);
-  if (rec_reference_ != nullptr) rec_reference_->push(tick.now_ns, ref);
+  reference_out_.publish(tick.now_ns, ref);
+  status_out_.publish(tick.now_ns, status);
 }
 
 }  // namespace swiftlet::tasks

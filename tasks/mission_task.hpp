@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // mission, 50 Hz: the state machine of the configured mission (mission::Mission) on the newest
 // estimate; publishes the reference segment to follow and the mode. Transitions are logged.
-// Optional inputs (landing): target detections and rangefinder samples, all forwarded in order
-// to the mission before its step.
+// Optional inputs (landing): target detections and rangefinder samples, all handed in order to
+// the mission's step.
 #pragma once
+#include <array>
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/range_sample.hpp"
@@ -29,27 +31,29 @@ class MissionTask final : public Task {
     Channel<msg::TargetDetection>* detections = nullptr;
     Channel<msg::RangeSample>* range = nullptr;
   };
-  MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out)
-      : mission_(mission), estimate_in_(estimate), out_(std::move(out)) {}
   MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out, SensorInputs sensors)
-      : mission_(mission), estimate_in_(estimate), out_(std::move(out)), sensors_(sensors) {}
+      : mission_(mission), estimate_in_(estimate), reference_out_(std::move(out.reference)),
+        status_out_(std::move(out.status)), sensors_(sensors) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::ReferenceSegment>* reference, Recorder::Topic<msg::MissionStatus>* status) {
-    rec_reference_ = reference;
-    rec_status_ = status;
+    reference_out_.record_to(reference);
+    status_out_.record_to(status);
   }
 
  private:
   TaskSpec spec_{"mission", Periodic{20 * kNsPerMs, 0}, 50, -1, 0};
   mission::Mission& mission_;
   Channel<msg::StateEstimate>& estimate_in_;
-  Outputs out_;
+  Publisher<msg::ReferenceSegment> reference_out_;
+  Publisher<msg::MissionStatus> status_out_;
   SensorInputs sensors_;
   msg::StateEstimate estimate_;
-  uint64_t seq_ = 0;
-  Recorder::Topic<msg::ReferenceSegment>* rec_reference_ = nullptr;
-  Recorder::Topic<msg::MissionStatus>* rec_status_ = nullptr;
+  // What arrived since the last step, handed to the mission as one Inputs value (no allocation:
+  // the channels feeding them hold at most this many).
+  static constexpr size_t kMaxPerStep = 32;
+  std::array<msg::TargetDetection, kMaxPerStep> detections_;
+  std::array<msg::RangeSample, kMaxPerStep> ranges_;
 };
 
 }  // namespace swiftlet::tasks

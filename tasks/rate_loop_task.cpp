@@ -20,11 +20,10 @@ void RateLoopTask::step(const Tick& tick) {
   msg::MotorCommand out = controller_.step(command_, omega_B, dt_s);
   out.header.stamp_ns = tick.now_ns;
   out.header.seq = seq_++;
-  out.header.trace_id = imu_.header.trace_id;
-  out.header.wall_ns = imu_.header.wall_ns;
+  continue_trace(out.header, imu_.header);
   motors_.write(out);
   if (rec_ != nullptr) rec_->push(tick.now_ns, out);
-  if (fresh_imu && imu_.header.wall_ns > 0) latency_.record(monotonic_now_ns() - imu_.header.wall_ns);
+  if (fresh_imu) record_latency(latency_, imu_.header);
 }
 
 }  // namespace swiftlet::tasks

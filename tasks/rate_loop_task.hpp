@@ -4,6 +4,7 @@
 // imu→motor latency. Keeps flying the last command if the outer loop goes quiet.
 #pragma once
 #include "core/channel.hpp"
+#include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/histogram.hpp"
 #include "core/msg/commands.hpp"

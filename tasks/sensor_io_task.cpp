@@ -11,22 +11,19 @@ void SensorIoTask::step(const Tick& tick) {
     imu.header.trace_id = next_trace_id_++;
     imu.header.wall_ns = monotonic_now_ns();
     trace_stage(stage_imu_, imu.header.trace_id);
-    for (auto* ch : out_.imu) ch->push(imu);
-    if (rec_imu_ != nullptr) rec_imu_->push(tick.now_ns, imu);
+    imu_out_.forward(tick.now_ns, imu);
   }
   msg::PoseMeasurement pose;
   while (pose_.read(pose)) {
     pose.header.trace_id = next_trace_id_++;
     pose.header.wall_ns = monotonic_now_ns();
     trace_stage(stage_pose_, pose.header.trace_id);
-    for (auto* ch : out_.pose) ch->push(pose);
-    if (rec_pose_ != nullptr) rec_pose_->push(tick.now_ns, pose);
+    pose_out_.forward(tick.now_ns, pose);
   }
   if (range_ != nullptr) {
     msg::RangeSample r;
     while (range_->read(r)) {
-      for (auto* ch : out_.range) ch->push(r);
-      if (rec_range_ != nullptr) rec_range_->push(tick.now_ns, r);
+      range_out_.forward(tick.now_ns, r);
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
@@ -21,14 +22,15 @@ class SensorIoTask final : public Task {
     std::vector<Channel<msg::RangeSample>*> range;  // only with a RangeSource
   };
   SensorIoTask(drivers::ImuSource& imu, drivers::PoseSource& pose, Outputs out, drivers::RangeSource* range = nullptr)
-      : imu_(imu), pose_(pose), range_(range), out_(std::move(out)) {}
+      : imu_(imu), pose_(pose), range_(range), imu_out_(std::move(out.imu)), pose_out_(std::move(out.pose)),
+        range_out_(std::move(out.range)) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::ImuSample>* imu, Recorder::Topic<msg::PoseMeasurement>* pose,
                  Recorder::Topic<msg::RangeSample>* range = nullptr) {
-    rec_imu_ = imu;
-    rec_pose_ = pose;
-    rec_range_ = range;
+    imu_out_.record_to(imu);
+    pose_out_.record_to(pose);
+    range_out_.record_to(range);
   }
 
  private:
@@ -36,13 +38,12 @@ class SensorIoTask final : public Task {
   drivers::ImuSource& imu_;
   drivers::PoseSource& pose_;
   drivers::RangeSource* range_;
-  Outputs out_;
+  Publisher<msg::ImuSample> imu_out_;
+  Publisher<msg::PoseMeasurement> pose_out_;
+  Publisher<msg::RangeSample> range_out_;
   uint64_t next_trace_id_ = 1;
   const uint16_t stage_imu_ = trace_name("imu_sample");
   const uint16_t stage_pose_ = trace_name("pose_sample");
-  Recorder::Topic<msg::ImuSample>* rec_imu_ = nullptr;
-  Recorder::Topic<msg::PoseMeasurement>* rec_pose_ = nullptr;
-  Recorder::Topic<msg::RangeSample>* rec_range_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

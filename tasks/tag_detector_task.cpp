@@ -1,29 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/tag_detector_task.hpp"
 
-#include <algorithm>
-
 #include "core/clock.hpp"
 
 namespace swiftlet::tasks {
 
-const msg::StateEstimate* TagDetectorTask::estimate_at(int64_t t_ns) const {
-  const msg::StateEstimate* best = nullptr;
-  for (size_t i = 0; i < history_size_; ++i) {
-    const msg::StateEstimate& e = history_[i];
-    if (!e.valid || e.header.stamp_ns > t_ns || e.header.stamp_ns < t_ns - kMaxEstimateAge) continue;
-    if (best == nullptr || e.header.stamp_ns > best->header.stamp_ns) best = &e;
-  }
-  return best;
-}
-
 void TagDetectorTask::step(const Tick& tick) {
   msg::StateEstimate e;
-  while (estimate_in_.pop(e)) {
-    history_[history_next_] = e;
-    history_next_ = (history_next_ + 1) % kHistory;
-    history_size_ = std::min(history_size_ + 1, kHistory);
-  }
+  while (estimate_in_.pop(e)) history_.push(e);
   msg::CameraFrame frame;
   if (!frames_.take_latest(frame)) return;
   ++stats_.frames;
@@ -47,19 +31,17 @@ void TagDetectorTask::step(const Tick& tick) {
     }
   }
   frames_.release(frame.slot);
-  const msg::StateEstimate* x = estimate_at(frame.header.stamp_ns);
+  const msg::StateEstimate* x = history_.at(frame.header.stamp_ns, kMaxEstimateAge);
   if (best != nullptr && x == nullptr) ++stats_.no_estimate;
   if (best != nullptr && x != nullptr) {
     const perception::TagInWorld w = perception::tag_in_world(x->p_WB, x->q_WB, camera_.p_BC_m, camera_.R_BC(), best_pose);
     msg::TargetDetection out;
     out.header = frame.header;
-    out.header.seq = seq_++;
     out.p_W = w.p_W;
     out.distance_m = best_pose.p_C.norm();
     out.reprojection_px = best_pose.reprojection_error_px;
     out.id = best->id;
-    for (auto* ch : out_) ch->push(out);
-    if (rec_ != nullptr) rec_->push(tick.now_ns, out);
+    out_.publish(tick.now_ns, out);
     ++stats_.detections;
   }
   stats_.detect_ns.record(monotonic_now_ns() - t0);

@@ -12,12 +12,14 @@
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/publisher.hpp"
 #include "core/frame_pool.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/camera.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
+#include "pipelines/estimation/estimate_history.hpp"
 #include "core/task.hpp"
 #include "core/time.hpp"
 #include "pipelines/perception/tag_detector.hpp"
@@ -44,7 +46,7 @@ class TagDetectorTask final : public Task {
   bool has_input() const override { return !frames_.filled().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
-  void record_to(Recorder::Topic<msg::TargetDetection>* topic) { rec_ = topic; }
+  void record_to(Recorder::Topic<msg::TargetDetection>* topic) { out_.record_to(topic); }
 
  private:
   TaskSpec spec_{"tag_detector", OnData{}, 30, -1, 0};
@@ -53,19 +55,14 @@ class TagDetectorTask final : public Task {
   msg::CameraDescription camera_;
   FramePool& frames_;
   Channel<msg::StateEstimate>& estimate_in_;
-  std::vector<Channel<msg::TargetDetection>*> out_;
-  const msg::StateEstimate* estimate_at(int64_t t_ns) const;
-  static constexpr size_t kHistory = 32;  // 128 ms at 250 Hz: covers a frame period and detection time
+  Publisher<msg::TargetDetection> out_;
+  // 32: 128 ms at 250 Hz covers a frame period and the detection time.
+  estimation::EstimateHistory<32> history_;
   // An estimate older than this at capture is not used: after a pause in frames the queue holds
   // only old estimates (it drops the newest when full), and a pose seconds old puts the pad metres off.
   static constexpr int64_t kMaxEstimateAge = 20 * kNsPerMs;
-  std::array<msg::StateEstimate, kHistory> history_{};
-  size_t history_next_ = 0;
-  size_t history_size_ = 0;
   std::array<perception::TagDetection, 8> found_{};
-  uint64_t seq_ = 0;
   Stats stats_;
-  Recorder::Topic<msg::TargetDetection>* rec_ = nullptr;
 };
 
 }  // namespace swiftlet::tasks

@@ -24,13 +24,21 @@ swiftlet_test(core unit/core swiftlet_core)
 swiftlet_test(control unit/control swiftlet_control)
 swiftlet_test(estimation unit/estimation swiftlet_estimation)
 swiftlet_test(planning unit/planning swiftlet_planning swiftlet_mission)
-swiftlet_test(sim unit/sim swiftlet_sim swiftlet_control)
+swiftlet_test(mission unit/mission swiftlet_mission)
 swiftlet_test(tasks unit/tasks swiftlet_tasks)
-swiftlet_test(perception unit/perception swiftlet_perception swiftlet_sim)
-swiftlet_test(integration integration swiftlet_tasks swiftlet_core nlohmann_json::nlohmann_json)
-if(TARGET test_integration)
+# The flight build's own commands (replay, detect, report, bad input): no simulator needed.
+swiftlet_test(flight_cli flight_cli swiftlet_core nlohmann_json::nlohmann_json)
+add_dependencies(test_flight_cli swiftlet)
+if(SWIFTLET_SIM)
+  swiftlet_test(sim unit/sim swiftlet_sim swiftlet_control)
+  swiftlet_test(perception unit/perception swiftlet_perception swiftlet_sim)
+  swiftlet_test(integration integration swiftlet_sim swiftlet_core nlohmann_json::nlohmann_json)
   add_dependencies(test_integration swiftlet)
 endif()
+
+# The layers (tasks/ never includes sim/, ...), read off every #include line.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
 
 # Reference solutions from a general NLP solver (Ipopt), for tests only: no production target
 # links it. Required, as tools/install-deps.sh installs it.
@@ -39,9 +47,9 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 swiftlet_test(reference reference swiftlet_control PkgConfig::IPOPT)
 
 file(GLOB BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
-if(BENCH_SRC)
+if(BENCH_SRC AND SWIFTLET_SIM)
 add_executable(swiftlet_bench ${BENCH_SRC})
-target_link_libraries(swiftlet_bench PRIVATE swiftlet_tasks benchmark::benchmark_main swiftlet_warnings)
+target_link_libraries(swiftlet_bench PRIVATE swiftlet_sim benchmark::benchmark_main swiftlet_warnings)
 # The gap benchmark reads the gap camera from config/vehicles/gap_830g.yaml.
 target_compile_definitions(swiftlet_bench PRIVATE SWIFTLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -49,3 +57,10 @@ endif()
 # The report plotter's own checks (Python + matplotlib, synthetic input).
 add_test(NAME plot_report COMMAND bash ${PROJECT_SOURCE_DIR}/tools/report/test_plot_report.sh)
 set_tests_properties(plot_report PROPERTIES TIMEOUT 300)
+add_test(NAME layers_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+
+# The flight build links nothing of Simbody (the onboard binary).
+if(NOT SWIFTLET_SIM)
+  add_test(NAME flight_build_links_no_simbody
+           COMMAND bash -c "ldd '$<TARGET_FILE:swiftlet>' > /dev/null && ! ldd '$<TARGET_FILE:swiftlet>' | grep -i simtk")
+endif()

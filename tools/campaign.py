@@ -34,7 +34,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--vary", action="append", default=[], help="comma-separated key=value sets; repeatable")
     ap.add_argument("--metrics", default="", help="comma-separated metric names to average")
-    ap.add_argument("--binary", default="build/release/tasks/swiftlet")
+    ap.add_argument("--binary", default="build/release/bin/swiftlet")
     ap.add_argument("--out", default="out/campaign")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--min-success", type=float, default=0.0)

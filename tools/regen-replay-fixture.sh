@@ -4,7 +4,7 @@
 # hover_takeoff.expected.json in the same commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=${SWIFTLET:-build/release/tasks/swiftlet}
+bin=${SWIFTLET:-build/release/bin/swiftlet}
 tmp=$(mktemp -d)
 # 1.2 s: on the ground, EKF converging, arming and the first part of the take-off. The time
 # limit ends the run (exit 1 is expected: the mission does not land in 1.2 s).

@@ -41,6 +41,7 @@ struct GapDescription {
     v.num("pattern_margin_m", pattern_margin_m, 0.0, 10.0, "white margin between the opening and the black band, m");
     v.num("pattern_band_m", pattern_band_m, 1e-3, 10.0, "width of the black band of the detection pattern, m");
   }
+  template <class R> void valid(R& report) const;
 
   // Half sizes (along x_G, y_G) of the pattern's inner and outer quadrangles.
   Eigen::Vector2d pattern_inner_half_m() const {
@@ -96,6 +97,12 @@ inline bool check_gap_description(const GapDescription& g, std::string& key, std
     return false;
   }
   return true;
+}
+
+template <class R>
+void GapDescription::valid(R& report) const {
+  std::string key, what;
+  if (!check_gap_description(*this, key, what)) report(key, what);
 }
 
 }  // namespace swiftlet::msg

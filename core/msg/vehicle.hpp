@@ -56,6 +56,14 @@ struct VehicleDescription {
 
   double total_mass_kg() const { return m_body_kg + 4.0 * (m_arm_kg + m_mot_kg + m_rot_kg); }
 
+  // Values each in range but not a vehicle that can fly.
+  template <class R> void valid(R& report) const {
+    if (f_max_N <= f_min_N) report("f_max_N", "must exceed f_min_N");
+    if (4.0 * f_max_N <= total_mass_kg() * 9.81) {
+      report("f_max_N", "four rotors cannot lift the vehicle's " + std::to_string(total_mass_kg()) + " kg");
+    }
+  }
+
   template <class V> void visit(V& v) {
     v.text("name", name, "vehicle name");
     v.num("m_body_kg", m_body_kg, 1e-3, 20.0, "central body mass, kg");

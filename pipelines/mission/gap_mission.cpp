@@ -36,7 +36,8 @@ msg::ReferenceSegment GapMission::approach_segment(int64_t t0_ns) const {
   return planning::to_segment(plan.prim, t0_ns, yaw_, unwrap_near(yaw_, planner_->yaw_at(T)), true);
 }
 
-GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+GapMission::Output GapMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   changed_ = false;
   const double t_phase = seconds(t_ns - phase_t0_ns_);
   switch (phase_) {

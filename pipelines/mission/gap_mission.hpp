@@ -48,7 +48,7 @@ struct GapMissionParams {
 class GapMission final : public Mission {
  public:
   GapMission(const GapMissionParams& params, const msg::GapDescription& gap);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
   const planning::TraverseTrajectory& traverse() const { return traverse_; }
   bool planned() const { return planned_; }
   uint64_t replans() const { return replans_; }

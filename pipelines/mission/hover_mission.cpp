@@ -8,7 +8,8 @@
 namespace swiftlet::mission {
 
 
-HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+HoverMission::Output HoverMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   switch (clock_.mode()) {

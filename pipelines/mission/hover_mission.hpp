@@ -47,7 +47,7 @@ struct HoverMissionParams {
 class HoverMission final : public Mission {
  public:
   explicit HoverMission(const HoverMissionParams& params) : params_(params) {}
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
   msg::MissionMode mode() const { return clock_.mode(); }
   const Eigen::Vector3d& hover_point_W() const { return hover_point_W_; }
 

@@ -136,7 +136,10 @@ void LandingMission::descend(const estimation::PlatformPrediction& p, int64_t t_
   ref_ = seg;
 }
 
-LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+LandingMission::Output LandingMission::step(const Inputs& in, int64_t t_ns) {
+  for (const msg::TargetDetection& d : in.detections) on_detection(d);
+  if (!in.ranges.empty()) range_ = in.ranges.back();
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   const bool seen = last_detection_ns_ >= 0;

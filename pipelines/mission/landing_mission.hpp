@@ -106,15 +106,15 @@ std::vector<Eigen::Vector3d> lawnmower_waypoints(const Eigen::Vector3d& lo, cons
 class LandingMission final : public Mission {
  public:
   explicit LandingMission(const LandingMissionParams& params);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
-  void on_detection(const msg::TargetDetection& d) override;
-  void on_range(const msg::RangeSample& r) override { range_ = r; }
+  Output step(const Inputs& in, int64_t t_ns) override;
+
 
   msg::MissionMode mode() const { return clock_.mode(); }
   const estimation::PlatformEkf& platform() const { return ekf_; }
   uint64_t replans() const { return replans_; }
 
  private:
+  void on_detection(const msg::TargetDetection& d);
   size_t nearest_waypoint(const Eigen::Vector3d& p) const;
   void fly_to(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int64_t t_ns);
   void next_waypoint(const Eigen::Vector3d& from, int64_t t_ns);

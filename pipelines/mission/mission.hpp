@@ -4,6 +4,7 @@
 // mission (hover_mission, gap_mission); the task and the graph see only this interface.
 #pragma once
 #include <cstdint>
+#include <span>
 
 #include "core/msg/mission_status.hpp"
 #include "core/msg/range_sample.hpp"
@@ -21,11 +22,15 @@ class Mission {
     bool mode_changed = false;
     bool done = false;
   };
+  // Everything a step sees, as one value: the newest estimate and what the mission's sensors
+  // delivered since the last step, oldest first (landing: pad detections, rangefinder).
+  struct Inputs {
+    const msg::StateEstimate& estimate;
+    std::span<const msg::TargetDetection> detections = {};
+    std::span<const msg::RangeSample> ranges = {};
+  };
   virtual ~Mission() = default;
-  virtual Output step(const msg::StateEstimate& x, int64_t t_ns) = 0;
-  // Sensor inputs some missions use (landing); the task forwards them before each step.
-  virtual void on_detection(const msg::TargetDetection& /*detection*/) {}
-  virtual void on_range(const msg::RangeSample& /*range*/) {}
+  virtual Output step(const Inputs& in, int64_t t_ns) = 0;
 };
 
 }  // namespace swiftlet::mission

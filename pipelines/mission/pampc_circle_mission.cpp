@@ -26,7 +26,8 @@ msg::ReferenceSegment PampcCircleMission::with_poi(msg::ReferenceSegment seg) co
   return seg;
 }
 
-PampcCircleMission::Output PampcCircleMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+PampcCircleMission::Output PampcCircleMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   switch (clock_.mode()) {

@@ -7,6 +7,8 @@
 // fitted to the circle over the MPC's preview window (fit_quintic_segment), with has_poi.
 #pragma once
 #include <cstdint>
+#include <numbers>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -42,12 +44,20 @@ struct PampcCircleParams {
     v.num("final_hover_s", final_hover_s, 0.0, 60.0, "hover after the laps before the mission ends, s");
     v.num("window_s", window_s, 0.5, 10.0, "preview window of each published segment, s");
   }
+  // The ramps run within the laps.
+  template <class R> void valid(R& report) const {
+    const double laps_m = 2.0 * std::numbers::pi * radius_m * laps;
+    if (laps_m < speed_mps * ramp_s) {
+      report("ramp_s", "the speed ramps (" + std::to_string(speed_mps * ramp_s) + " m) exceed the laps' " +
+                           std::to_string(laps_m) + " m");
+    }
+  }
 };
 
 class PampcCircleMission final : public Mission {
  public:
   explicit PampcCircleMission(const PampcCircleParams& params);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
   msg::MissionMode mode() const { return clock_.mode(); }
   // The reference in Track, τ seconds after the laps began.
   Eigen::Vector3d circle_W(double tau_s) const;

@@ -83,7 +83,8 @@ const Eigen::Vector3d& PampcDarknessMission::spot_for(const Eigen::Vector3d& p_W
                                                                                          : params_.spot_b_W;
 }
 
-PampcDarknessMission::Output PampcDarknessMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+PampcDarknessMission::Output PampcDarknessMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   // No heading in the air (B.5.2): the perception objective turns the vehicle. The segment's yaw

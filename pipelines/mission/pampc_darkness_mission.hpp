@@ -7,6 +7,7 @@
 // it switches along the track (B.9: first one spot, further down the track the one behind the
 // wall). The wall itself is the simulator's (occlusion); the mission only names the spots.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -58,6 +59,11 @@ struct PampcDarknessParams {
     v.num("final_hover_s", final_hover_s, 0.0, 60.0, "hover after the laps before the mission ends, s");
     v.num("window_s", window_s, 0.5, 10.0, "preview window of each published segment, s");
   }
+  template <class R> void valid(R& report) const {
+    if (2.0 * corner_m > std::min(sides_m.x(), sides_m.y())) {
+      report("corner_m", "turns must fit the sides (at most half the shorter side)");
+    }
+  }
 };
 
 // The track: the rectangle's sides joined by C2 turns. A turn rotates the path direction by 90°
@@ -89,7 +95,7 @@ class RoundedRectangle {
 class PampcDarknessMission final : public Mission {
  public:
   explicit PampcDarknessMission(const PampcDarknessParams& params);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
   msg::MissionMode mode() const { return clock_.mode(); }
   const RoundedRectangle& track() const { return track_; }
   const RestToRestProfile& profile() const { return profile_; }

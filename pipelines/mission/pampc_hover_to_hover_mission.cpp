@@ -12,7 +12,8 @@ PampcHoverToHoverMission::PampcHoverToHoverMission(const PampcHoverToHoverParams
   yaw_ = std::hypot(d.x(), d.y()) > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0;
 }
 
-PampcHoverToHoverMission::Output PampcHoverToHoverMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+PampcHoverToHoverMission::Output PampcHoverToHoverMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   const auto with_poi = [this](msg::ReferenceSegment seg) {

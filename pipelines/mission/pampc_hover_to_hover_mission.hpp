@@ -42,7 +42,7 @@ struct PampcHoverToHoverParams {
 class PampcHoverToHoverMission final : public Mission {
  public:
   explicit PampcHoverToHoverMission(const PampcHoverToHoverParams& params);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
   msg::MissionMode mode() const { return clock_.mode(); }
   double heading_rad() const { return yaw_; }
 

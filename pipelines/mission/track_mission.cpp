@@ -33,7 +33,8 @@ msg::ReferenceSegment TrackMission::track_segment(int64_t t_ns) const {
   return seg;
 }
 
-TrackMission::Output TrackMission::step(const msg::StateEstimate& x, int64_t t_ns) {
+TrackMission::Output TrackMission::step(const Inputs& in, int64_t t_ns) {
+  const msg::StateEstimate& x = in.estimate;
   clock_.begin_step();
   const double t_mode = clock_.in_mode_s(t_ns);
   const double t_start = traj_.t_begin() + params_.start_s;

@@ -47,7 +47,7 @@ class TrackMission final : public Mission {
  public:
   // `trajectory` must cover [t_begin + start_s, t_begin + start_s + track_s + window_s].
   TrackMission(const TrackMissionParams& params, const SampledTrajectory& trajectory);
-  Output step(const msg::StateEstimate& x, int64_t t_ns) override;
+  Output step(const Inputs& in, int64_t t_ns) override;
 
   // The reference position of the trajectory at tracking time t_track_s (translated), for scoring.
   Eigen::Vector3d trajectory_position(double t_track_s) const;

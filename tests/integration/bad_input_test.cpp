@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

@@ -16,7 +16,7 @@
 
 #include "../unit/perception/gap_scene.hpp"
 #include "pipelines/perception/gap_detector.hpp"
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 #include "sim/render/image_views.hpp"
 
 namespace swiftlet::testing {

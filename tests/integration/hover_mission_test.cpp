@@ -4,7 +4,7 @@
 // gives bit-identical metrics, and the rate loop never overruns.
 #include <gtest/gtest.h>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

@@ -4,7 +4,7 @@
 // the pad driving a straight line at 1.2 m/s; the summary carries the DESIGN §5 landing metrics.
 #include <gtest/gtest.h>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

@@ -4,7 +4,7 @@
 // plant, EKF, 1 kHz rate loop), never falling back to the position controller.
 #include <gtest/gtest.h>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

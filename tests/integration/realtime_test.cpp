@@ -4,7 +4,7 @@
 // (timing on a shared CI machine is not a unit-test property); the numbers are recorded.
 #include <gtest/gtest.h>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

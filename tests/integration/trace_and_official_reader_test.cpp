@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/mcap/mcap_reader.hpp"
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

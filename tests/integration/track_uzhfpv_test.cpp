@@ -6,7 +6,7 @@
 
 #include <fstream>
 
-#include "run_swiftlet.hpp"
+#include "../support/run_swiftlet.hpp"
 
 namespace swiftlet::testing {
 namespace {

@@ -16,6 +16,7 @@
 // off where the point is at or behind the camera (pampc_model.hpp): the QP takes boxes only.
 #pragma once
 #include <array>
+#include <string>
 
 #include "pipelines/control/pampc/pampc_model.hpp"
 #include "pipelines/control/pampc/riccati_ipm.hpp"
@@ -37,6 +38,11 @@ struct PampcRtiParams {
   }();
   // Scale on the perception weights Q_p; 0 gives the perception-unaware baseline (B.5.2).
   double perception_weight = 1.0;
+  template <class R> void valid(R& report) const {
+    if (model.horizon_n != kHorizon) {
+      report("model.horizon_n", "must be " + std::to_string(kHorizon) + " (the horizon the solver is compiled for)");
+    }
+  }
   template <class V> void visit(V& v) {
     v.num("perception_weight", perception_weight, 0.0, 1e3, "scale on the perception weights q_p (0: baseline)");
     v.section("model", model);

@@ -73,7 +73,7 @@ TEST(TrackMission, PreviewSegmentsFollowTheRecordedFlight) {
   msg::MissionMode last = msg::MissionMode::Idle;
   std::vector<msg::MissionMode> modes{last};
   for (; t < 40 * kNsPerS && !done; t += 20 * kNsPerMs) {
-    const mission::Mission::Output out = m.step(x, t);
+    const mission::Mission::Output out = m.step({.estimate = x}, t);
     if (out.mode != last) modes.push_back(last = out.mode);
     done = out.done;
     if (out.mode == msg::MissionMode::Track) {

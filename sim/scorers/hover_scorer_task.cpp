@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/scorers/hover_scorer_task.hpp"
+
+#include "core/msg/reference_sampling.hpp"
+
+namespace swiftlet::sim {
+
+std::string HoverScorerTask::failure_reason() const {
+  if (success()) return "";
+  return score_.failure_reason.empty() ? "mission did not finish" : score_.failure_reason;
+}
+
+nlohmann::ordered_json HoverScorerTask::metrics() const {
+  return {{"pos_err_rms_m", score_.pos_err_rms()},
+          {"pos_err_max_m", score_.max_err},
+          {"hover_samples", score_.hover_samples},
+          {"scored_mode", msg::to_string(scored_mode_)},
+          {"speed_max_mps", score_.max_speed},
+          {"landed", score_.landed},
+          {"crashed", score_.crashed}};
+}
+
+void HoverScorerTask::step(const Tick& tick) {
+  in_.status.pop_latest(status_);
+  // References and truth interleave in time; the reference in force is the newest one whose
+  // segment started no later than the truth sample (segments are published at 50 Hz).
+  reference_.begin();
+  msg::StateEstimate truth;
+  while (in_.truth.pop(truth)) {
+    reference_.advance_to(truth.header.stamp_ns);
+    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
+    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) {
+      score_.crashed = true;
+      if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
+    }
+    if (status_.mode == scored_mode_) {
+      const double err = (truth.p_WB - msg::sample(reference_.current(), truth.header.stamp_ns).p_W).norm();
+      score_.max_speed = std::max(score_.max_speed, truth.v_WB.norm());
+      ++score_.hover_samples;
+      score_.sum_sq_err += err * err;
+      score_.max_err = std::max(score_.max_err, err);
+    }
+  }
+  reference_.finish();
+
+  if (status_.done && !score_.landed) {
+    score_.landed = true;
+    score_.landed_ns = tick.now_ns;
+  }
+  // Half a second on the ground after motors-off so the summary sees the vehicle at rest.
+  if (score_.landed && tick.now_ns - score_.landed_ns >= kNsPerS / 2) stop_.store(true);
+  if (score_.crashed) stop_.store(true);
+  if (tick.now_ns >= time_limit_ns_ && !score_.landed && score_.failure_reason.empty()) {
+    score_.failure_reason = "time limit reached before landing";
+    stop_.store(true);
+  }
+}
+
+}  // namespace swiftlet::sim

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/scorers/landing_scorer_task.hpp"
+
+#include <algorithm>
+
+namespace swiftlet::sim {
+
+std::string LandingScorerTask::failure_reason() const {
+  if (success()) return "";
+  if (crashed_) return "crashed: vehicle upside down or below ground";
+  if (landed_) return "touched down " + std::to_string(touchdown_err_m_) + " m from the pad centre";
+  return timed_out_ ? "time limit reached before landing" : "mission did not finish";
+}
+
+nlohmann::ordered_json LandingScorerTask::metrics() const {
+  const sim::PlatformParams& p = platform_.params();
+  const double expected = tracking_s_ * camera_rate_hz_;
+  return {{"platform_path", sim::to_string(p.path)},
+          {"platform_speed_mps", p.speed_mps},
+          {"platform_start_W", {p.start_W.x(), p.start_W.y()}},  // after the seeded jitter
+          {"platform_heading_deg", p.heading_deg},
+          {"landed", landed_},
+          {"touchdown_err_m", touchdown_err_m_},
+          {"time_to_land_s", landed_ && takeoff_ns_ >= 0 ? ns_to_s(landed_ns_ - takeoff_ns_) : -1.0},
+          {"detection_dropout_frac",
+           expected > 0.0 ? std::clamp(1.0 - static_cast<double>(tracking_detections_) / expected, 0.0, 1.0) : 1.0},
+          {"crashed", crashed_},
+          {"frames_blacked_out", sensors_ != nullptr ? sensors_->frames_blacked_out() : 0}};
+}
+
+void LandingScorerTask::step(const Tick& tick) {
+  msg::MissionStatus st;
+  while (in_.status.pop(st)) status_ = st;
+  const bool tracking = status_.mode == msg::MissionMode::Track || status_.mode == msg::MissionMode::Land;
+  if (takeoff_ns_ < 0 && status_.mode == msg::MissionMode::Takeoff) takeoff_ns_ = tick.now_ns;
+  if (tracking && last_ns_ >= 0) tracking_s_ += ns_to_s(tick.now_ns - last_ns_);
+  last_ns_ = tick.now_ns;
+  msg::TargetDetection d;
+  while (in_.detections.pop(d)) {
+    if (tracking) ++tracking_detections_;
+  }
+  msg::StateEstimate truth;
+  bool have_truth = false;
+  while (in_.truth.pop(truth)) {
+    have_truth = true;
+    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
+    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) crashed_ = true;
+  }
+  if (status_.done && !landed_ && have_truth) {
+    landed_ = true;
+    landed_ns_ = tick.now_ns;
+    const sim::PlatformState pad = platform_.at(ns_to_s(tick.now_ns));
+    touchdown_err_m_ = (truth.p_WB.head<2>() - pad.p_W.head<2>()).norm();
+  }
+  if (landed_ && tick.now_ns - landed_ns_ >= 200 * kNsPerMs) stop_.store(true);
+  if (crashed_) stop_.store(true);
+  if (tick.now_ns >= time_limit_ns_ && !landed_) {
+    timed_out_ = true;
+    stop_.store(true);
+  }
+}
+
+}  // namespace swiftlet::sim

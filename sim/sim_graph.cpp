@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/sim_graph.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace swiftlet::sim {
+
+SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cfg_(cfg) {
+  const SimKit* kit = find_sim_kit(cfg_.mission());
+  if (kit == nullptr) throw std::runtime_error("mission '" + cfg_.mission() + "' has no simulated world");
+  world_ = kit->make(cfg_, seed);
+
+  auto& motor = channels_.make<msg::MotorCommand>("rate_loop->plant", 8);
+  auto& arm = channels_.make<msg::ArmCommand>("servo->plant", 8);
+  auto& plant_imu = channels_.make<msg::ImuSample>("plant->sensor_io.imu", 64);
+  auto& plant_pose = channels_.make<msg::PoseMeasurement>("plant->sensor_io.pose", 16);
+  auto& truth = channels_.make<msg::StateEstimate>("plant->scorer.truth", 256);
+  auto& ref_scorer = channels_.make<msg::ReferenceSegment>("mission->scorer.reference", 16);
+  auto& status_scorer = channels_.make<msg::MissionStatus>("mission->scorer.status", 8);
+
+  const msg::VehicleDescription& vehicle = cfg_.vehicle();
+  plant_ = std::make_unique<QuadrotorPlant>(vehicle, cfg_.plant);
+  imu_model_ = std::make_unique<ImuModel>(cfg_.imu, stream_seed(seed, 1));
+  pose_sensor_ = std::make_unique<PoseSensor>(cfg_.pose, stream_seed(seed, 2));
+  const LandmarkWorld vio = world_->vio_world();
+  if (vio.n_landmarks > 0) pose_sensor_->set_world(vio, vehicle.camera);
+  imu_source_ = std::make_unique<drivers::ChannelImuSource>(plant_imu);
+  pose_source_ = std::make_unique<drivers::ChannelPoseSource>(plant_pose);
+  motor_sink_ = std::make_unique<drivers::ChannelMotorSink>(motor);
+
+  Channel<msg::StateEstimate>* truth_sensors =
+      world_->needs_truth() ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
+  plant_task_ = std::make_unique<SimVehicleTask>(
+      *plant_, *imu_model_, *pose_sensor_,
+      SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
+  tasks::FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_,
+                                        world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
+  WorldContext world_ctx{channels_, truth_sensors, bindings};
+  world_->bind(world_ctx);
+  flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);
+  ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_};
+  scorer_ = world_->make_scorer(scorer_ctx);
+  if (recorder != nullptr) {
+    plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/truth", 256));
+    recorder_task_ = std::make_unique<tasks::RecorderTask>(*recorder);
+  }
+}
+
+SimGraph::~SimGraph() = default;
+
+void SimGraph::add_to(RuntimeBase& runtime) {
+  runtime.add(*plant_task_);
+  world_->add_to(runtime);
+  flight_->add_to(runtime);
+  runtime.add(*scorer_);
+  if (recorder_task_) runtime.add(*recorder_task_);
+}
+
+std::vector<const ChannelBase*> SimGraph::channels() const {
+  std::vector<const ChannelBase*> out = channels_.list();
+  for (const auto* c : flight_->channels()) out.push_back(c);
+  return out;
+}
+
+std::string SimGraph::describe() const {
+  std::ostringstream s;
+  s << "flight graph (sim " << cfg_.mission() << ", vehicle " << cfg_.vehicle().name << ")\n";
+  for (const auto* c : channels()) s << "  channel " << c->name() << " [capacity " << c->capacity() << "]\n";
+  return s.str();
+}
+
+}  // namespace swiftlet::sim

@@ -1,0 +1,18 @@
+# The `swiftlet` executable and its commands: the one place where the flight graph, the drivers
+# and (with SWIFTLET_SIM) the simulator meet.
+set(CLI_SOURCES cli.cpp detect_command.cpp replay_command.cpp report_command.cpp summary.cpp)
+if(SWIFTLET_SIM)
+  list(APPEND CLI_SOURCES sim_command.cpp)
+endif()
+add_library(swiftlet_cli STATIC ${CLI_SOURCES})
+target_link_libraries(swiftlet_cli PUBLIC swiftlet_tasks CLI11::CLI11 PRIVATE swiftlet_warnings)
+if(SWIFTLET_SIM)
+  target_link_libraries(swiftlet_cli PUBLIC swiftlet_sim)
+  target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_WITH_SIM=1)
+endif()
+target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                           SWIFTLET_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+add_executable(swiftlet main.cpp)
+target_link_libraries(swiftlet PRIVATE swiftlet_cli swiftlet_warnings)
+# build/<preset>/bin/swiftlet, whichever folder the sources sit in.
+set_target_properties(swiftlet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

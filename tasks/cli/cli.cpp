@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/cli/cli.hpp"
+
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "core/logging.hpp"
+#include "pipelines/perception/tag_detector.hpp"
+#include "tasks/cli/commands.hpp"
+
+#ifndef SWIFTLET_CONFIG_DIR
+#define SWIFTLET_CONFIG_DIR "config"
+#endif
+#ifndef SWIFTLET_TOOLS_DIR
+#define SWIFTLET_TOOLS_DIR "tools"
+#endif
+
+namespace swiftlet::cli {
+
+int bad_input(const std::string& message) {
+  std::cerr << "swiftlet: error: " << message << "\n";
+  return kExitBadInput;
+}
+
+std::string config_dir() {
+  if (const char* env = std::getenv("SWIFTLET_CONFIG_DIR")) return env;
+  return SWIFTLET_CONFIG_DIR;
+}
+
+std::string tools_dir() {
+  if (const char* env = std::getenv("SWIFTLET_TOOLS_DIR")) return env;
+  return SWIFTLET_TOOLS_DIR;
+}
+
+int swiftlet_main(int argc, char** argv) {
+  CLI::App app{"swiftlet — onboard autonomy executive for agile, vision-based quadrotors"};
+  app.require_subcommand(1);
+  app.fallthrough();  // global options (--log-level) may follow the subcommand
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  SimArgs sim;
+  CLI::App* sim_cmd = app.add_subcommand("sim", "fly a mission in the Simbody simulator");
+  sim_cmd->add_option("mission", sim.mission, "mission name (config/missions/NAME.yaml)")->required();
+  sim_cmd->add_option("--config", sim.config_file, "mission YAML to use instead of config/missions/MISSION.yaml");
+  sim_cmd->add_option("--set", sim.sets, "override a parameter: key.path=value (validated like YAML)")
+      ->allow_extra_args(false);
+  sim_cmd->add_option("--seed", sim.seed, "random seed (same seed, bit-identical lockstep results)");
+  sim_cmd->add_option("--out", sim.out_dir, "output directory (summary.json, log.mcap, trace.json)");
+  sim_cmd->add_flag("--realtime", sim.realtime, "run the real-time runtime (SCHED_FIFO threads) instead of lockstep");
+  sim_cmd->add_flag("--record", sim.record, "record every channel to DIR/log.mcap (MCAP, JSON messages)");
+  sim_cmd->add_flag("--trace", sim.trace, "write DIR/trace.json (Chrome trace events for ui.perfetto.dev)");
+
+  std::string replay_log, replay_out = "out/replay";
+  CLI::App* replay_cmd = app.add_subcommand("replay", "feed a recorded log through the flight graph and compare");
+  replay_cmd->add_option("log", replay_log, "log.mcap written by 'swiftlet sim --record'")->required();
+  replay_cmd->add_option("--out", replay_out, "output directory (summary.json, replay_diff.json, log.mcap)");
+  std::vector<std::string> replay_sets;
+  replay_cmd->add_option("--set", replay_sets, "override a recorded parameter: key.path=value")->allow_extra_args(false);
+
+  std::string report_dir;
+  CLI::App* report_cmd = app.add_subcommand("report", "plot a run: DIR/report/*.png");
+  report_cmd->add_option("dir", report_dir, "output directory of a 'swiftlet sim' run")->required();
+
+  DetectTagArgs detect_tag;
+  const perception::TagDetectorParams tag_defaults;
+  std::ostringstream decimate_default;
+  decimate_default << tag_defaults.decimate;
+  std::string families;
+  for (const auto& [name, family] : perception::kTagFamilies) families += (families.empty() ? "" : "|") + std::string(name);
+  CLI::App* detect_cmd = app.add_subcommand("detect", "run a flight detector on image files");
+  detect_cmd->require_subcommand(1);
+  CLI::App* detect_tag_cmd = detect_cmd->add_subcommand("tag", "AprilTag detection (flight defaults)");
+  detect_tag_cmd->add_option("images", detect_tag.images, "image files (any format OpenCV reads; read as grayscale)")
+      ->required();
+  detect_tag_cmd->add_option("--family", detect_tag.family,
+                              families + " (default " + perception::tag_family_name(tag_defaults.family) + ")");
+  detect_tag_cmd->add_option("--decimate", detect_tag.decimate,
+                              "find quads on the image decimated by D: 1.5 or an integer (default " +
+                                  decimate_default.str() + ")");
+  detect_tag_cmd->add_option("--refine-edges", detect_tag.refine_edges,
+                              std::string("snap quad edges to gradients: 0|1 (default ") +
+                                  (tag_defaults.refine_edges ? "1" : "0") + ")")
+      ->check(CLI::IsMember({"0", "1"}));
+  detect_tag_cmd->add_option("--max-hamming", detect_tag.max_hamming,
+                              "bit errors corrected when decoding: 0..2 (default " +
+                                  std::to_string(tag_defaults.max_hamming) + ")");
+  detect_tag_cmd->add_flag("--json", detect_tag.json, "one JSON object per image and line");
+  DetectGapArgs detect_gap;
+  CLI::App* detect_gap_cmd = detect_cmd->add_subcommand("gap", "gap pattern detection and pose (flight defaults)");
+  detect_gap_cmd->add_option("images", detect_gap.images, "image files of the camera (read as grayscale)")->required();
+  detect_gap_cmd->add_option("--camera", detect_gap.camera_file,
+                             "YAML with a 'camera:' section as in config/vehicles/*.yaml (optional 'gap:', "
+                             "'gap_detector:')")
+      ->required();
+  detect_gap_cmd->add_flag("--json", detect_gap.json, "one JSON object per image and line");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "swiftlet: error: " << e.what() << "\n" << "run 'swiftlet --help' for usage\n";
+    return kExitBadInput;
+  }
+  init_logging(log_level);
+  int rc = kExitBadInput;
+  try {
+#ifdef SWIFTLET_WITH_SIM
+    if (sim_cmd->parsed()) rc = run_sim(sim);
+#else
+    if (sim_cmd->parsed()) rc = bad_input("this swiftlet is the flight build (SWIFTLET_SIM=OFF): no simulator");
+#endif
+    if (replay_cmd->parsed()) rc = run_replay(replay_log, replay_out, replay_sets);
+    if (report_cmd->parsed()) rc = run_report(report_dir);
+    if (detect_tag_cmd->parsed()) rc = run_detect_tag(detect_tag);
+    if (detect_gap_cmd->parsed()) rc = run_detect_gap(detect_gap);
+  } catch (const std::exception& e) {
+    // Start-up failures (a model that cannot be built from valid-looking parameters) end here.
+    std::cerr << "swiftlet: error: " << e.what() << "\n";
+    rc = kExitBadInput;
+  }
+  shutdown_logging();
+  return rc;
+}
+
+}  // namespace swiftlet::cli

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: Apache-2.0
+// `swiftlet sim MISSION`: load and validate the configuration, wire the sim graph, run it in the
+// lockstep or real-time runtime, write summary.json (+ histograms.json, params.txt, log.mcap).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "core/clock.hpp"
+#include "core/param_loader.hpp"
+#include "core/recorder.hpp"
+#include "core/runtime.hpp"
+#include "core/trace/chrome_trace_writer.hpp"
+#include "core/trace/trace_writer_task.hpp"
+#include "core/trace/tracer.hpp"
+#include "tasks/cli/commands.hpp"
+#include "sim/sim_config.hpp"
+#include "sim/sim_graph.hpp"
+#include "tasks/cli/summary.hpp"
+
+namespace swiftlet::cli {
+
+int run_sim(const SimArgs& args) {
+  sim::SimConfig cfg;
+  std::vector<std::string> errors;
+  if (!sim::load_sim_config(config_dir(), args.mission, args.config_file, args.sets, cfg, errors)) {
+    for (const auto& e : errors) std::cerr << "swiftlet: error: " << e << "\n";
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec) return bad_input("--out " + args.out_dir + ": cannot create directory (" + ec.message() + ")");
+  {
+    std::ofstream params(args.out_dir + "/params.txt");
+    for (const auto& line : print_params(cfg)) params << line << "\n";
+    for (const auto& line : print_params(cfg.flight.vehicle)) params << "vehicle." << line << "\n";
+  }
+
+  std::unique_ptr<Recorder> recorder;
+  if (args.record) {
+    recorder = std::make_unique<Recorder>();
+    std::string err;
+    if (!recorder->open(args.out_dir + "/log.mcap", err)) return bad_input(err);
+    // First message: the resolved configuration, so `swiftlet replay` needs nothing but the log.
+    nlohmann::json config = sim::sim_config_to_json(cfg);
+    config["seed"] = args.seed;
+    recorder->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
+  }
+
+  // Declared before the runtime, so they outlive it.
+  std::unique_ptr<trace::Tracer> tracer;
+  std::unique_ptr<trace::ChromeTraceWriter> trace_writer;
+  std::unique_ptr<trace::TraceWriterTask> trace_task;
+  if (args.trace) {
+    tracer = std::make_unique<trace::Tracer>();
+    tracer->add_terminal_stage(trace::intern("motor_command"));
+    trace_writer = std::make_unique<trace::ChromeTraceWriter>(*tracer);
+    if (!trace_writer->open(args.out_dir + "/trace.json")) return bad_input(args.out_dir + "/trace.json: cannot write");
+    trace_task = std::make_unique<trace::TraceWriterTask>(*trace_writer);
+  }
+  const auto attach_tracer = [&](RuntimeBase& rt) {
+    if (!tracer) return;
+    rt.add(*trace_task);
+    rt.set_tracer(tracer.get());
+  };
+
+  sim::SimGraph graph(cfg, args.seed, recorder.get());
+  spdlog::info("sim {} seed {} vehicle {} ({} runtime{})", cfg.mission(), args.seed, cfg.vehicle().name,
+               args.realtime ? "real-time" : "lockstep", args.record ? ", recording" : "");
+  spdlog::debug("{}", graph.describe());
+
+  RunInfo info;
+  info.mission = cfg.mission();
+  info.seed = args.seed;
+  const int64_t limit_ns = s_to_ns(cfg.duration_s);
+  const int64_t wall0 = monotonic_now_ns();
+  std::unique_ptr<RuntimeBase> runtime;
+  MonotonicClock rt_clock;
+  VirtualClock ls_clock;
+  if (args.realtime) {
+    auto rt = std::make_unique<RealtimeRuntime>(rt_clock, kNsPerMs);
+    graph.add_to(*rt);
+    attach_tracer(*rt);
+    rt->run_for(limit_ns + kNsPerS, graph.stop);
+    info.sim_time_s = ns_to_s(rt_clock.now_ns());
+    info.runtime = "realtime";
+    info.realtime_scheduling = rt->realtime_scheduling();
+    runtime = std::move(rt);
+  } else {
+    auto ls = std::make_unique<LockstepRuntime>(ls_clock, kNsPerMs);
+    graph.add_to(*ls);
+    attach_tracer(*ls);
+    info.sim_time_s = ns_to_s(ls->run_until(limit_ns + kNsPerS, graph.stop));
+    info.runtime = "lockstep";
+    runtime = std::move(ls);
+  }
+  info.wall_time_s = ns_to_s(monotonic_now_ns() - wall0);
+  const sim::ScorerTask& scorer = graph.scorer();
+  info.success = scorer.success();
+  info.failure_reason = scorer.failure_reason();
+  const nlohmann::ordered_json metrics = scorer.metrics();
+
+  std::vector<const ChannelBase*> channels = graph.channels();
+  if (recorder) {
+    std::string err;
+    if (!recorder->close(err)) spdlog::error("recording incomplete: {}", err);
+    for (const auto* c : recorder->channels()) channels.push_back(c);
+  }
+  if (trace_writer && !trace_writer->close()) spdlog::error("{}/trace.json: incomplete", args.out_dir);
+  const tasks::FlightGraph& flight = graph.flight();
+  const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
+                                                          {"imu_to_estimate", &flight.imu_to_estimate_ns},
+                                                          {"imu_to_command", &flight.imu_to_command_ns}};
+  auto summary = make_summary(info, metrics, *runtime, latencies, channels);
+  if (const tasks::MpcTask* mpc = flight.mpc()) {
+    const auto& st = mpc->stats();
+    summary["mpc"] = {{"solves", st.solves},
+                      {"failures", st.failures},
+                      {"fallback_ticks", st.fallback_ticks},
+                      {"overruns", st.overruns},
+                      {"solve_us", histogram_us(st.solve_ns)},
+                      {"feedback_us", histogram_us(st.feedback_ns)},
+                      {"qp_iterations_mean", st.solves > 0 ? static_cast<double>(st.qp_iterations) / static_cast<double>(st.solves) : 0.0}};
+  }
+  if (const tasks::GapDetectorTask* gap = flight.gap_detector()) {
+    const auto& st = gap->stats();
+    summary["gap_detector"] = {{"frames", st.frames},
+                               {"detections", st.detections},
+                               {"from_roi", st.from_roi},
+                               {"detect_us", histogram_us(st.detect_ns)},
+                               {"vio_poses_dropped", flight.ekf_task().vio_poses_dropped()}};
+  }
+  if (tracer) {
+    summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
+  }
+  const std::string path = args.out_dir + "/summary.json";
+  if (!write_json(path, summary) || !write_json(args.out_dir + "/histograms.json", make_histograms(*runtime, latencies))) {
+    return bad_input(path + ": cannot write");
+  }
+  spdlog::info("{}: {} {}, sim {:.1f} s in {:.2f} s wall → {}", cfg.mission(),
+               info.success ? "success" : "FAILED: " + info.failure_reason, metrics.dump(), info.sim_time_s,
+               info.wall_time_s, path);
+  return info.success ? kExitOk : kExitMissionFailed;
+}
+
+}  // namespace swiftlet::cli

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/cli/summary.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <variant>
+
+namespace swiftlet::cli {
+
+nlohmann::ordered_json histogram_us(const Histogram& h) {
+  return {{"count", h.count()},
+          {"p50", ns_to_us(h.quantile(0.5))},
+          {"p99", ns_to_us(h.quantile(0.99))},
+          {"max", ns_to_us(h.max())}};
+}
+
+nlohmann::ordered_json histogram_buckets_us(const Histogram& h) {
+  nlohmann::ordered_json upper = nlohmann::ordered_json::array(), count = nlohmann::ordered_json::array();
+  for (int b = 0; b < Histogram::kBuckets; ++b) {
+    if (h.bucket_count(b) == 0) continue;
+    upper.push_back(ns_to_us(std::min(Histogram::bucket_upper(b), h.max())));
+    count.push_back(h.bucket_count(b));
+  }
+  return {{"upper_us", upper}, {"count", count}, {"p50", ns_to_us(h.quantile(0.5))}, {"p99", ns_to_us(h.quantile(0.99))},
+          {"max", ns_to_us(h.max())}};
+}
+
+nlohmann::ordered_json make_histograms(const RuntimeBase& runtime, const std::map<std::string, const Histogram*>& latencies) {
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
+  for (const auto& e : runtime.entries()) {
+    tasks[e.task->spec().name] = {{"exec_us", histogram_buckets_us(e.stats.exec_ns)},
+                                  {"lateness_us", histogram_buckets_us(e.stats.lateness_ns)}};
+  }
+  nlohmann::ordered_json lat = nlohmann::ordered_json::object();
+  for (const auto& [name, h] : latencies) lat[name] = histogram_buckets_us(*h);
+  return {{"tasks", tasks}, {"latency_us", lat}};
+}
+
+nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered_json& metrics, const RuntimeBase& runtime,
+                            const std::map<std::string, const Histogram*>& latencies,
+                            const std::vector<const ChannelBase*>& channels) {
+  nlohmann::ordered_json j;
+  j["schema"] = "swiftlet.summary/1";
+  j["mission"] = info.mission;
+  j["seed"] = info.seed;
+  j["success"] = info.success;
+  j["failure_reason"] = info.failure_reason.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(info.failure_reason);
+  j["sim_time_s"] = info.sim_time_s;
+  j["wall_time_s"] = info.wall_time_s;
+  j["realtime_factor"] = info.wall_time_s > 0 ? info.sim_time_s / info.wall_time_s : 0.0;
+  j["runtime"] = info.runtime;
+  j["realtime_scheduling"] = info.realtime_scheduling;
+  j["metrics"] = metrics;
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
+  for (const auto& e : runtime.entries()) {
+    const TaskSpec& spec = e.task->spec();
+    nlohmann::ordered_json t;
+    if (const auto* p = std::get_if<Periodic>(&spec.trigger)) {
+      t["period_us"] = ns_to_us(p->period_ns);
+    } else {
+      t["period_us"] = nullptr;
+    }
+    t["priority"] = spec.priority;
+    t["runs"] = e.stats.runs;
+    t["overruns"] = e.stats.overruns;
+    t["missed"] = e.stats.missed;
+    t["exec_us"] = histogram_us(e.stats.exec_ns);
+    t["lateness_us"] = histogram_us(e.stats.lateness_ns);
+    tasks[spec.name] = t;
+  }
+  j["tasks"] = tasks;
+  nlohmann::ordered_json lat = nlohmann::ordered_json::object();
+  for (const auto& [name, h] : latencies) lat[name] = histogram_us(*h);
+  j["latency_us"] = lat;
+  nlohmann::ordered_json ch = nlohmann::ordered_json::object();
+  for (const auto* c : channels) ch[c->name()] = {{"pushed", c->pushed()}, {"dropped", c->dropped()}};
+  j["channels"] = ch;
+  return j;
+}
+
+bool write_json(const std::string& path, const nlohmann::ordered_json& j) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << j.dump(2) << '\n';
+  return static_cast<bool>(out);
+}
+
+}  // namespace swiftlet::cli

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+// summary.json (DESIGN §5 contract): run identity, outcome, timing, mission metrics, per-task
+// execution statistics, latency histograms and channel counters.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/channel.hpp"
+#include "core/histogram.hpp"
+#include "core/runtime.hpp"
+#include "core/time.hpp"
+
+namespace swiftlet::cli {
+
+struct RunInfo {
+  std::string mission;
+  uint64_t seed = 0;
+  bool success = false;
+  std::string failure_reason;  // empty on success
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::string runtime;  // "lockstep" | "realtime"
+  bool realtime_scheduling = false;
+};
+
+nlohmann::ordered_json histogram_us(const Histogram& h);
+// Non-empty buckets as {"upper_us": [...], "count": [...], "p50", "p99", "max"} for plots.
+nlohmann::ordered_json histogram_buckets_us(const Histogram& h);
+// histograms.json: every task's exec/lateness histogram and every latency histogram.
+nlohmann::ordered_json make_histograms(const RuntimeBase& runtime, const std::map<std::string, const Histogram*>& latencies);
+nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered_json& metrics, const RuntimeBase& runtime,
+                            const std::map<std::string, const Histogram*>& latencies,
+                            const std::vector<const ChannelBase*>& channels);
+// Writes `j` to path; false on I/O failure.
+bool write_json(const std::string& path, const nlohmann::ordered_json& j);
+
+}  // namespace swiftlet::cli

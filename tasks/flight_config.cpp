@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tasks/flight_config.hpp"
+
+#include "tasks/mission_kit.hpp"
+
+namespace swiftlet::tasks {
+
+FlightConfig FlightConfig::for_mission(const MissionKit& kit) {
+  FlightConfig cfg;
+  cfg.mission = kit.name;
+  cfg.kit = &kit;
+  cfg.mission_params = kit.make_params();
+  return cfg;
+}
+
+const char* FlightConfig::mission_section() const { return kit->section; }
+
+void FlightConfig::valid(const ParamReport& report) const {
+  if (perception.mode == PerceptionParams::Mode::Camera && (kit == nullptr || !kit->camera_perception)) {
+    report("perception.mode", "'camera' is the gap mission's (gap detection from the fisheye); mission '" + mission +
+                                  "' takes 'oracle'");
+  }
+}
+
+const MissionKit* find_mission_kit(const std::string& name) {
+  for (const MissionKit* k : mission_kits()) {
+    if (name == k->name) return k;
+  }
+  return nullptr;
+}
+
+std::string mission_names() {
+  std::string list;
+  for (const MissionKit* k : mission_kits()) list += (list.empty() ? "" : ", ") + std::string(k->name);
+  return list;
+}
+
+void prepare_flight_config(FlightConfig& cfg, const std::string& base_dir, const ParamOrigins& origins,
+                           std::vector<std::string>& errors) {
+  if (cfg.kit->prepare == nullptr) return;
+  const ParamReport report = [&](const std::string& key, const std::string& what) {
+    errors.push_back(origins.where(key) + ": key '" + key + "': " + what);
+  };
+  cfg.kit->prepare(cfg, base_dir, report);
+}
+
+nlohmann::json flight_config_to_json(const FlightConfig& cfg) {
+  FlightConfig copy = cfg;
+  return {{"mission", cfg.mission}, {"config", params_to_json(copy)}, {"vehicle", params_to_json(copy.vehicle)}};
+}
+
+bool flight_config_from_json(const nlohmann::json& j, const std::string& origin, const std::vector<std::string>& sets,
+                             FlightConfig& out, std::vector<std::string>& errors) {
+  if (!j.is_object() || !j.contains("mission") || !j["mission"].is_string() || !j.contains("config") ||
+      !j["config"].is_object() || !j.contains("vehicle")) {
+    errors.push_back(origin + ": expected {mission, config, vehicle}");
+    return false;
+  }
+  const MissionKit* kit = find_mission_kit(j["mission"].get<std::string>());
+  if (kit == nullptr) {
+    errors.push_back(origin + ": unknown mission '" + j["mission"].get<std::string>() + "' (known: " + mission_names() +
+                     ")");
+    return false;
+  }
+  out = FlightConfig::for_mission(*kit);
+  // The flight graph's sections only: a recording also carries the world it flew in.
+  const nlohmann::json flight_keys = params_to_json(out);
+  nlohmann::json config = nlohmann::json::object();
+  for (const auto& [key, value] : j["config"].items()) {
+    if (flight_keys.contains(key)) config[key] = value;
+  }
+  ParamOrigins origins{origin, {}};
+  // JSON is YAML: the recorded parameters read back through the same validated loader, with
+  // --set overrides applied on top exactly as for `swiftlet sim` ("vehicle." keys included).
+  try {
+    YAML::Node root = YAML::Load(config.dump());
+    root["vehicle"] = YAML::Load(j["vehicle"].dump());
+    std::string err;
+    for (const auto& s : sets) {
+      if (!apply_override(root, s, origins, err)) errors.push_back(err);
+    }
+    const YAML::Node vehicle = root["vehicle"];
+    root.remove("vehicle");
+    read_params(root, origins, out, errors);
+    read_params(vehicle, origins, out.vehicle, errors, "vehicle.");
+  } catch (const YAML::Exception& e) {
+    errors.push_back(origin + ": " + e.msg);
+  }
+  prepare_flight_config(out, ".", origins, errors);
+  return errors.empty();
+}
+
+}  // namespace swiftlet::tasks

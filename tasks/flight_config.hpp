@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: Apache-2.0
+// Everything the flight graph is configured by, and nothing of the world around it: the vehicle,
+// the estimator, the controllers, the detectors and the mission's own section (its kit decides
+// which). The simulator's configuration (sim/sim_config.hpp) embeds it; onboard and replay load
+// it alone. Sections sit at the top level of the YAML (`ekf:`, `mpc:`, `hover:`, ...).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/msg/gap_description.hpp"
+#include "core/msg/vehicle.hpp"
+#include "core/param_loader.hpp"
+#include "core/params_box.hpp"
+#include "pipelines/control/pampc/pampc_rti.hpp"
+#include "pipelines/control/position_controller.hpp"
+#include "pipelines/control/rate_controller.hpp"
+#include "pipelines/estimation/ekf.hpp"
+#include "pipelines/mission/mission.hpp"
+#include "pipelines/perception/gap_detector.hpp"
+#include "pipelines/perception/tag_detector.hpp"
+#include "pipelines/perception/tag_pose.hpp"
+#include "pipelines/perception/gap_pose.hpp"
+
+namespace swiftlet::tasks {
+
+struct MissionKit;
+
+// Where the flight graph's knowledge of the world comes from (`perception.mode`).
+// oracle: the VIO-like pose source all along. camera (`gap`): gap detections in the forward
+// fisheye (A.3.1) fused with the IMU, and during the approach and traverse only those; the pose
+// source stands for the down-looking sensors that carry take-off, hover and recovery (A.2.6).
+struct PerceptionParams {
+  enum class Mode { Oracle, Camera };
+  Mode mode = Mode::Oracle;
+  double camera_rate_hz = 30.0;  // forward camera in camera mode (A.3.1: the detector runs > 30 Hz)
+  template <class V> void visit(V& v) {
+    v.choice("mode", mode, {{"oracle", Mode::Oracle}, {"camera", Mode::Camera}}, "oracle | camera");
+    v.num("camera_rate_hz", camera_rate_hz, 1.0, 200.0, "forward camera frame rate in camera mode, Hz");
+  }
+};
+
+// Which outer-loop controller runs in the 100 Hz slot.
+struct ControllerChoice {
+  enum class Type { Position, Pampc };
+  Type type = Type::Position;
+  double deadline_ms = 5.0;  // an MPC solve longer than this counts as an overrun
+  template <class V> void visit(V& v) {
+    v.choice("type", type, {{"position", Type::Position}, {"pampc", Type::Pampc}}, "position | pampc");
+    v.num("deadline_ms", deadline_ms, 0.1, 10.0, "MPC solve deadline, ms");
+  }
+};
+
+struct FlightConfig {
+  std::string mission;              // the kit's name
+  const MissionKit* kit = nullptr;  // set with the mission (for_mission)
+  std::string vehicle_file = "foldable_580g";
+  estimation::EkfParams ekf;
+  ControllerChoice controller;
+  control::PositionControllerParams position_controller;
+  control::pampc::PampcRtiParams mpc;
+  control::RateControllerParams rate_controller;
+  ParamsBox mission_params;          // the kit's section (MissionKit::section)
+  perception::TagDetectorParams tag_detector;
+  perception::GapDetectorParams gap_detector;
+  perception::GapPoseParams gap_pose;
+  perception::TagPoseParams tag_pose;  // the printed pad's tags (in sim: the simulated pad's)
+  msg::GapDescription gap;
+  PerceptionParams perception;
+  msg::VehicleDescription vehicle;   // from the vehicle file (read separately, `vehicle.` keys)
+
+  // A configuration of `kit`'s mission with every default; nullptr kit: unknown mission.
+  static FlightConfig for_mission(const MissionKit& kit);
+  // The mission's own parameters, typed (the kit's Params struct).
+  template <class P> const P& mission_as() const { return mission_params.as<P>(); }
+  template <class P> P& mission_as() { return mission_params.as<P>(); }
+
+  template <class V> void visit(V& v) {
+    v.text("vehicle_file", vehicle_file, "vehicle description in config/vehicles/, without .yaml");
+    v.section("ekf", ekf);
+    v.section("controller", controller);
+    v.section("position_controller", position_controller);
+    v.section("mpc", mpc);
+    v.section("rate_controller", rate_controller);
+    if (!mission_params.empty()) v.section(mission_section(), mission_params);
+    v.section("tag_detector", tag_detector);
+    v.section("gap_detector", gap_detector);
+    v.section("gap_pose", gap_pose);
+    v.section("gap", gap);
+    v.section("perception", perception);
+  }
+  void valid(const ParamReport& report) const;
+
+ private:
+  const char* mission_section() const;
+};
+
+// The missions the flight graph can fly (tasks/missions/registry.cpp), and one by name.
+const std::vector<const MissionKit*>& mission_kits();
+const MissionKit* find_mission_kit(const std::string& name);
+std::string mission_names();  // "hover, gap, ..." for messages
+
+// After the parameters are read: the kit's data files (track.file, relative to base_dir) and the
+// cross-checks. Errors are appended as "ORIGIN: key 'K': what".
+void prepare_flight_config(FlightConfig& cfg, const std::string& base_dir, const ParamOrigins& origins,
+                           std::vector<std::string>& errors);
+
+// The flight part of a recorded configuration ({mission, config, vehicle}, as `swiftlet sim
+// --record` writes on /config) with `sets` applied on top, validated like the YAML. Sections
+// the flight graph does not read (the simulated world's) are left out; a --set must name a
+// flight key.
+bool flight_config_from_json(const nlohmann::json& j, const std::string& origin, const std::vector<std::string>& sets,
+                             FlightConfig& out, std::vector<std::string>& errors);
+nlohmann::json flight_config_to_json(const FlightConfig& cfg);
+
+template <class M, class P>
+std::unique_ptr<mission::Mission> mission_from_params(const FlightConfig& cfg) {
+  return std::make_unique<M>(cfg.mission_as<P>());
+}
+
+}  // namespace swiftlet::tasks
