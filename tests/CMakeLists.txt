@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# Real recorded data lives beside the clone (../shared/data), never in the repo.
-set(SWIFTLET_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+# Real recorded data the tests read is committed under tests/data (provenance and licences in
+# tests/data/README.md); nothing reads outside the repository.
+set(SWIFTLET_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/data")
 
 # One test executable per folder, so a folder builds and runs alone.
 function(swiftlet_test name dir)

@@ -88,7 +88,7 @@ struct TagDetectorParams {
   // One thread: the machine has two cores and the renderer/simulator needs the other one.
   int nthreads = 1;
   // Detections decoded with a weaker margin are dropped. The real tag photos in
-  // shared/data/apriltag decode at 45..193 and the sim's pad at 180..190; 20 keeps all of them
+  // tests/data/apriltag decode at 45..193 and the sim's pad at 180..190; 20 keeps all of them
   // and drops decodes that barely clear the bit threshold.
   double min_decision_margin = 20.0;
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // `swiftlet detect tag` as users run it: JSON per image (JSON Lines) with libapriltag's corners
-// on the real photos of shared/data/apriltag, the readable table, and bad input -> exit 2.
+// on the real photos of tests/data/apriltag, the readable table, and bad input -> exit 2.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Issue 04's real-trajectory check: the PAMPC (perception cost off) in the full simulator tracks
-// 16 s of the human-piloted UZH-FPV flight (shared/data/trajectory_uzhfpv, up to 4.7 m/s) with
+// 16 s of the human-piloted UZH-FPV flight (tests/data/trajectory_uzhfpv, up to 4.7 m/s) with
 // position RMS <= 0.15 m; a missing or broken trajectory file is a clean exit 2.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// EKF on real data: Blackbird "clover, yaw forward, 5 m/s" (shared/data/imu_blackbird), 100 Hz
+// EKF on real data: Blackbird "clover, yaw forward, 5 m/s" (tests/data/imu_blackbird), 100 Hz
 // raw IMU of a real quadrotor with motion-capture ground truth. The filter propagates with the
 // real IMU and fuses ground-truth positions subsampled to 30 Hz with 1.5 cm noise, delivered
 // 20 ms late; velocity and attitude (never measured after the first pose) are scored against

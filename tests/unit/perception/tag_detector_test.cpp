@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The tag detector on real photos with published corners (shared/data/apriltag), on rendered tags
+// The tag detector on real photos with published corners (tests/data/apriltag), on rendered tags
 // of every family, and the guarantees of its interface: corner order, untouched input, bounded
 // output, start-up errors.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The TUM trajectory reader on the real UZH-FPV ground truth (../shared/data/trajectory_uzhfpv)
+// The TUM trajectory reader on the real UZH-FPV ground truth (tests/data/trajectory_uzhfpv)
 // and on broken files, and the `track` mission's fitted preview segments against that real
 // trajectory: what the MPC is asked to follow is the recorded flight to within millimetres.
 #include "tasks/trajectory_file.hpp"
