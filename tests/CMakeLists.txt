@@ -50,3 +50,7 @@ endif()
 # The report plotter's own checks (Python + matplotlib, synthetic input).
 add_test(NAME plot_report COMMAND bash ${PROJECT_SOURCE_DIR}/tools/report/test_plot_report.sh)
 set_tests_properties(plot_report PROPERTIES TIMEOUT 300)
+
+# Issue 07: the repository stands alone — no tracked file names a path outside it.
+add_test(NAME self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(self_contained PROPERTIES TIMEOUT 60)
