@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# Real recorded data lives beside the clone (../shared/data), never in the repo.
-set(SWIFTLET_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+# Real recorded data the tests read is committed under tests/data (provenance and licences in
+# tests/data/README.md); nothing reads outside the repository.
+set(SWIFTLET_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/data")
 
 # One test executable per folder, so a folder builds and runs alone.
 function(swiftlet_test name dir)
@@ -64,3 +65,7 @@ if(NOT SWIFTLET_SIM)
   add_test(NAME flight_build_links_no_simbody
            COMMAND bash -c "ldd '$<TARGET_FILE:swiftlet>' > /dev/null && ! ldd '$<TARGET_FILE:swiftlet>' | grep -i simtk")
 endif()
+
+# The repository stands alone — no tracked file names a path outside it.
+add_test(NAME self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(self_contained PROPERTIES TIMEOUT 60)
