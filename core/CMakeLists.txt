@@ -4,8 +4,13 @@ target_include_directories(swiftlet_core_msg INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(swiftlet_core_msg INTERFACE Eigen3::Eigen)
 
 find_package(ZLIB REQUIRED)
+# MCAP chunk compression (core/mcap): zstd (the default) and lz4 (frame format).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 # core and its sub-folders (mcap/, trace/); core/msg is header-only.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(swiftlet_core STATIC ${CORE_SOURCES})
 target_link_libraries(swiftlet_core PUBLIC swiftlet_core_msg Boost::boost yaml-cpp spdlog::spdlog
-                      nlohmann_json::nlohmann_json Threads::Threads PRIVATE ZLIB::ZLIB swiftlet_warnings)
+                      nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4 swiftlet_warnings)

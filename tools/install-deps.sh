@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libsimbody-dev zlib1g-dev libnlopt-cxx-dev
+  libsimbody-dev zlib1g-dev libzstd-dev liblz4-dev libnlopt-cxx-dev
   nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libapriltag-dev
@@ -34,9 +34,19 @@ else
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# npm packages used by tests (the official MCAP reader), into the project's own folder.
+# npm packages used by tests (the official MCAP reader and its zstd/lz4 decompressors), into the
+# project's own folder; again whenever one is missing or not at the version package.json pins.
 here="$(cd "$(dirname "$0")" && pwd)"
-if [ -f "$here/mcap-check/package-lock.json" ] && [ ! -d "$here/mcap-check/node_modules/@mcap/core" ]; then
+npm_pinned_present() {
+  node -e '
+    const dir = require("path").resolve(process.argv[1]);
+    for (const [name, version] of Object.entries(require(dir + "/package.json").dependencies)) {
+      try {
+        if (require(dir + "/node_modules/" + name + "/package.json").version !== version) process.exit(1);
+      } catch { process.exit(1); }
+    }' "$1" 2>/dev/null
+}
+if [ -f "$here/mcap-check/package-lock.json" ] && ! npm_pinned_present "$here/mcap-check"; then
   echo "install-deps: npm ci in tools/mcap-check"
   npm ci --prefix "$here/mcap-check" --no-audit --no-fund --loglevel=error
 fi

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // MCAP readers (see mcap_reader.hpp). The strict and streaming readers share one in-order scan:
 // a chunk's schemas, channels and messages are committed only once the whole chunk record is
-// present and its CRC matches, so the streaming result of a cut file is exactly the complete
-// chunks before the cut; strict additionally requires the scan to reach a consistent footer.
+// present, decompresses and its CRC matches, so the streaming result of a cut file is exactly the
+// complete chunks before the cut; strict additionally requires the scan to reach a consistent
+// footer.
 #include "core/mcap/mcap_reader.hpp"
 
 #include <zlib.h>
@@ -13,6 +14,7 @@
 #include <string_view>
 #include <utility>
 
+#include "core/mcap/mcap_compression.hpp"
 #include "core/mcap/mcap_records.hpp"
 
 namespace swiftlet::mcap {
@@ -257,39 +259,65 @@ struct Dictionary {
   }
 };
 
-// What a decoded chunk held: messages (file order) and, by offset in its records, each message's
-// (channel, log_time) so message indexes can be checked against it.
+// Where a chunk is and what its header says; what ChunkIndex records are checked against.
+struct ChunkInfo {
+  uint64_t offset = 0, length = 0, start_time = 0, end_time = 0;
+  std::string compression;
+  uint64_t compressed_size = 0, uncompressed_size = 0;
+};
+
+// What a decoded chunk held: messages (file order) and, by offset in its (uncompressed) records,
+// each message's (channel, log_time) so message indexes can be checked against it.
 struct DecodedChunk {
-  uint64_t offset = 0, length = 0, start_time = 0, end_time = 0, records_size = 0;
+  ChunkInfo info;
   std::vector<Message> messages;
   std::map<uint64_t, std::pair<uint16_t, uint64_t>> message_at;
   std::set<uint16_t> channels_used;
 };
 
-// Decodes a Chunk record; `dict` gains the chunk's Schema/Channel records only on success.
+// Decodes a Chunk record (decompressing its records if needed); `dict` gains the chunk's
+// Schema/Channel records only on success. Every error is reported at the chunk's offset or, for
+// an uncompressed chunk, at the offending record inside it.
 bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadError& e) {
   ByteCursor c = r.cursor();
-  uint64_t uncompressed_size = 0, records_length = 0;
+  ChunkInfo& info = out.info;
+  uint64_t records_length = 0;
   uint32_t crc = 0;
-  std::string compression;
-  if (!c.u64(out.start_time) || !c.u64(out.end_time) || !c.u64(uncompressed_size) || !c.u32(crc) ||
-      !c.str(compression) || !c.u64(records_length)) {
+  if (!c.u64(info.start_time) || !c.u64(info.end_time) || !c.u64(info.uncompressed_size) || !c.u32(crc) ||
+      !c.str(info.compression) || !c.u64(records_length)) {
     return bad_field(e, r, "the chunk header");
   }
   if (records_length > c.remaining()) {
     return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": records length " + std::to_string(records_length) +
                                  " exceeds the " + std::to_string(c.remaining()) + " bytes left in the record");
   }
-  if (!compression.empty()) {
-    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + " uses unsupported compression '" + compression + "'");
-  }
-  if (uncompressed_size != records_length) {
-    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": uncompressed_size " + std::to_string(uncompressed_size) +
-                                 " != records length " + std::to_string(records_length));
+  Compression kind = Compression::None;
+  if (!compression_from_name(info.compression, kind)) {
+    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + " uses unknown compression '" + info.compression +
+                                 "' (this reader knows none, zstd and lz4)");
   }
   const uint8_t* records = c.here();
-  const size_t size = static_cast<size_t>(records_length);
-  const uint64_t records_file_offset = r.content_offset() + c.pos();
+  size_t size = static_cast<size_t>(records_length);
+  // Inner records are located by file offset when stored as they are, by offset in the
+  // decompressed records otherwise (then errors are reported at the chunk).
+  uint64_t records_file_offset = r.content_offset() + c.pos();
+  Bytes decompressed;
+  if (kind == Compression::None) {
+    if (info.uncompressed_size != records_length) {
+      return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": uncompressed_size " +
+                                   std::to_string(info.uncompressed_size) + " != records length " +
+                                   std::to_string(records_length));
+    }
+  } else {
+    std::string why;
+    if (!decompress(kind, records, size, info.uncompressed_size, decompressed, why)) {
+      return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": its " + info.compression + " records (" +
+                                   std::to_string(records_length) + " bytes) do not decompress: " + why);
+    }
+    records = decompressed.data();
+    size = decompressed.size();
+    records_file_offset = 0;
+  }
   if (crc != 0) {
     const uint32_t actual = crc_of(records, size);
     if (actual != crc) {
@@ -297,30 +325,38 @@ bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadErro
                                    ", computed " + std::to_string(actual));
     }
   }
-  out.offset = r.offset;
-  out.length = r.end() - r.offset;
-  out.records_size = records_length;
+  auto inside = [&](bool ok) {
+    if (!ok && kind != Compression::None) {
+      e.what = "Chunk" + at_byte(r.offset) + ", in its decompressed records: " + e.what;
+      e.offset = r.offset;
+    }
+    return ok;
+  };
+  info.offset = r.offset;
+  info.length = r.end() - r.offset;
+  info.compressed_size = records_length;
   Dictionary local = dict;
   uint64_t t_min = 0, t_max = 0;
   for (size_t pos = 0; pos < size;) {
     Record in;
-    if (!read_record(records, pos, size, records_file_offset, in, e)) return false;
+    if (!inside(read_record(records, pos, size, records_file_offset, in, e))) return false;
     switch (static_cast<Opcode>(in.op)) {
       case Opcode::kSchema: {
         Schema s;
-        if (!parse_schema(in, s, e) || !local.add_schema(s, in.offset, e)) return false;
+        if (!inside(parse_schema(in, s, e) && local.add_schema(s, in.offset, e))) return false;
         break;
       }
       case Opcode::kChannel: {
         ChannelInfo ch;
-        if (!parse_channel(in, ch, e) || !local.add_channel(ch, in.offset, e)) return false;
+        if (!inside(parse_channel(in, ch, e) && local.add_channel(ch, in.offset, e))) return false;
         break;
       }
       case Opcode::kMessage: {
         Message m;
-        if (!parse_message(in, m, e)) return false;
+        if (!inside(parse_message(in, m, e))) return false;
         if (local.channels.count(m.channel_id) == 0) {
-          return fail(e, in.offset, "Message" + at_byte(in.offset) + " on unknown channel " + std::to_string(m.channel_id));
+          return inside(fail(e, in.offset, "Message" + at_byte(in.offset) + " on unknown channel " +
+                                               std::to_string(m.channel_id)));
         }
         if (out.messages.empty() || m.log_time_ns < t_min) t_min = m.log_time_ns;
         if (out.messages.empty() || m.log_time_ns > t_max) t_max = m.log_time_ns;
@@ -330,15 +366,15 @@ bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadErro
         break;
       }
       default:
-        return fail(e, in.offset, std::string("unexpected ") + op_name(in.op) + " record inside the chunk" +
-                                      at_byte(in.offset));
+        return inside(fail(e, in.offset, std::string("unexpected ") + op_name(in.op) + " record inside the chunk" +
+                                             at_byte(in.offset)));
     }
     pos = static_cast<size_t>(in.end() - records_file_offset);
   }
-  if (t_min != out.start_time || t_max != out.end_time) {
+  if (t_min != info.start_time || t_max != info.end_time) {
     return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": message time range [" + std::to_string(t_min) + ", " +
-                                 std::to_string(t_max) + "] != header [" + std::to_string(out.start_time) + ", " +
-                                 std::to_string(out.end_time) + "]");
+                                 std::to_string(t_max) + "] != header [" + std::to_string(info.start_time) + ", " +
+                                 std::to_string(info.end_time) + "]");
   }
   dict = std::move(local);
   return true;
@@ -351,7 +387,7 @@ bool check_message_index(const Record& r, const MessageIndexRecord& mi, const De
     if (it == chunk.message_at.end() || it->second.first != mi.channel_id || it->second.second != t) {
       return fail(e, r.offset, "MessageIndex" + at_byte(r.offset) + ": entry (" + std::to_string(t) + ", " +
                                    std::to_string(off) + ") does not match a message of channel " +
-                                   std::to_string(mi.channel_id) + " in the chunk" + at_byte(chunk.offset));
+                                   std::to_string(mi.channel_id) + " in the chunk" + at_byte(chunk.info.offset));
     }
   }
   size_t on_channel = 0;
@@ -362,6 +398,13 @@ bool check_message_index(const Record& r, const MessageIndexRecord& mi, const De
                                  std::to_string(on_channel));
   }
   return true;
+}
+
+// A decoded chunk's messages go to `out`; the chunk is counted by its compression.
+void commit_chunk(DecodedChunk& c, LogContents& out) {
+  for (auto& m : c.messages) out.messages.push_back(std::move(m));
+  c.messages.clear();
+  ++out.chunk_compression[c.info.compression];
 }
 
 void finish(const Dictionary& dict, LogContents& out) {
@@ -401,11 +444,11 @@ bool check_statistics(const Statistics& s, const std::vector<Message>& messages,
   return true;
 }
 
-bool same_chunk(const ChunkIndexRecord& ci, const DecodedChunk& c, const std::map<uint16_t, uint64_t>& mi_offsets,
+bool same_chunk(const ChunkIndexRecord& ci, const ChunkInfo& c, const std::map<uint16_t, uint64_t>& mi_offsets,
                 uint64_t mi_length) {
   return ci.chunk_offset == c.offset && ci.chunk_length == c.length && ci.start_time == c.start_time &&
-         ci.end_time == c.end_time && ci.compression.empty() && ci.compressed_size == c.records_size &&
-         ci.uncompressed_size == c.records_size &&
+         ci.end_time == c.end_time && ci.compression == c.compression && ci.compressed_size == c.compressed_size &&
+         ci.uncompressed_size == c.uncompressed_size &&
          (ci.message_index_offsets.empty() || (ci.message_index_offsets == mi_offsets && ci.message_index_length == mi_length));
 }
 
@@ -454,7 +497,7 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
   }
 
   // Data section.
-  std::vector<DecodedChunk> chunks;  // without messages (those are in out.messages)
+  std::vector<ChunkInfo> chunks;
   std::vector<std::map<uint16_t, uint64_t>> chunk_mi_offsets;
   std::vector<uint64_t> chunk_mi_length;
   bool after_chunk = false;  // only MessageIndex records so far since the last chunk
@@ -466,7 +509,8 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
     if (offs.empty()) return true;  // no indexing is allowed
     for (uint16_t ch : last.channels_used) {
       if (offs.count(ch) == 0) {
-        return fail(e, at, "no MessageIndex for channel " + std::to_string(ch) + " after the chunk" + at_byte(last.offset));
+        return fail(e, at, "no MessageIndex for channel " + std::to_string(ch) + " after the chunk" +
+                               at_byte(last.info.offset));
       }
     }
     return true;
@@ -500,10 +544,9 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
       case Opcode::kChunk: {
         DecodedChunk c;
         if (!decode_chunk(r, dict, c, e)) return false;
-        for (auto& m : c.messages) out.messages.push_back(std::move(m));
-        c.messages.clear();
+        commit_chunk(c, out);
         last = std::move(c);
-        chunks.push_back(DecodedChunk{last.offset, last.length, last.start_time, last.end_time, last.records_size, {}, {}, {}});
+        chunks.push_back(last.info);
         chunk_mi_offsets.emplace_back();
         chunk_mi_length.push_back(0);
         after_chunk = true;
@@ -704,6 +747,7 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
   }
   if (!magic_at(0)) return fail(e, 0, "bad magic at byte 0: not an MCAP version 0 file");
   if (!magic_at(size - kMagicSize)) return fail(e, size - kMagicSize, "bad trailing magic at byte " + std::to_string(size - kMagicSize));
+  // The footer is found from the end of the file; it says where the summary starts.
   const uint64_t footer_offset = size - kMagicSize - footer_size;
   Record r;
   if (!read_record(f.data(), static_cast<size_t>(footer_offset), size - kMagicSize, 0, r, e)) return false;
@@ -803,8 +847,8 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
     }
     DecodedChunk c;
     if (!decode_chunk(r, dict, c, e)) return false;
-    if (!same_chunk(ci, c, ci.message_index_offsets, ci.message_index_length)) {
-      return fail(e, ci.offset, "ChunkIndex" + at_byte(ci.offset) + " does not match the chunk" + at_byte(c.offset));
+    if (!same_chunk(ci, c.info, ci.message_index_offsets, ci.message_index_length)) {
+      return fail(e, ci.offset, "ChunkIndex" + at_byte(ci.offset) + " does not match the chunk" + at_byte(c.info.offset));
     }
     const uint64_t mi_begin = ci.chunk_offset + ci.chunk_length;
     const uint64_t mi_end = mi_begin + ci.message_index_length;
@@ -828,7 +872,7 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
         }
       }
     }
-    for (auto& m : c.messages) out.messages.push_back(std::move(m));
+    commit_chunk(c, out);
   }
   if (!check_statistics(stats, out.messages, chunk_indexes.size(), e, stats_offset)) return false;
   if (data_crc != 0 && data_crc != crc_of(f.data(), static_cast<size_t>(data_end_offset))) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// MCAP readers for logs written by mcap::Writer (uncompressed chunks): strict (whole file must be
+// MCAP readers for logs written by mcap::Writer (chunks uncompressed, zstd or lz4, as the spec
+// names them; any other compression is an error at the chunk's offset): strict (whole file must be
 // valid: magic, lengths, CRCs, summary and footer consistent with the data), streaming (records in
 // order up to the first incomplete or corrupt one: what survives a killed recorder) and indexed
 // (footer -> summary -> chunk indexes -> chunks). Lengths come from the file and are never
@@ -31,6 +32,7 @@ struct LogContents {
   std::vector<ChannelInfo> channels;  // by id
   std::vector<Message> messages;    // file order
   Statistics statistics;            // from the summary (if it was reached)
+  std::map<std::string, uint32_t> chunk_compression;  // chunks read, by compression ("" = none)
   bool complete = false;            // footer read and valid
 };
 

@@ -187,10 +187,17 @@ bool Writer::flush_chunk() {
   w.u64(chunk_start_ns_);
   w.u64(chunk_end_ns_);
   w.u64(chunk_records_.size());  // uncompressed_size
-  w.u32(crc_update(0, chunk_records_.data(), chunk_records_.size()));
-  w.str("");  // compression: none
-  w.u64(chunk_records_.size());
-  w.bytes(chunk_records_);
+  w.u32(crc_update(0, chunk_records_.data(), chunk_records_.size()));  // of the uncompressed records
+  w.str(compression_name(options_.compression));
+  const size_t records_length_at = w.size();
+  w.u64(0);
+  std::string error;
+  if (!compressor_.compress(options_.compression, options_.compression_level, chunk_records_, out_, error)) {
+    fail("chunk compression failed: " + error);
+    return false;
+  }
+  entry.compressed_size = out_.size() - records_length_at - 8;
+  w.patch_u64(records_length_at, entry.compressed_size);
   w.end_record(at);
   entry.chunk_length = out_.size();
 
@@ -282,8 +289,8 @@ bool Writer::close(std::string& error) {
         w.u64(off);
       }
       w.u64(e.message_index_length);
-      w.str("");
-      w.u64(e.records_size);  // compressed_size
+      w.str(compression_name(options_.compression));
+      w.u64(e.compressed_size);
       w.u64(e.records_size);  // uncompressed_size
       w.end_record(at);
     }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// MCAP writer for the recorder: uncompressed chunks (CRC, time range, message indexes after each
-// chunk), Schema/Channel records in the data section as soon as they are added (so a streaming
+// MCAP writer for the recorder: chunks compressed with zstd (default), lz4 or not at all (CRC of
+// the uncompressed records, time range, message indexes after each chunk), Schema/Channel records in the data section as soon as they are added (so a streaming
 // reader of a killed recording can decode every complete chunk), and on close() DataEnd, a summary
 // (Schema, Channel, Statistics, ChunkIndex groups), SummaryOffsets and the Footer. Each finished
 // chunk goes to the kernel with write(2) at once: a killed process loses at most the open chunk.
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mcap/mcap_compression.hpp"
 #include "core/mcap/mcap_types.hpp"
 
 namespace swiftlet::mcap {
@@ -21,6 +22,8 @@ class Writer {
     std::string profile;
     std::string library = "swiftlet";
     size_t chunk_size_bytes = 256 * 1024;  // close a chunk once its records reach this size
+    Compression compression = Compression::Zstd;
+    int compression_level = 0;  // 0: the codec's fast default (see mcap_compression.hpp)
   };
 
   Writer() = default;
@@ -44,7 +47,7 @@ class Writer {
   struct ChunkIndexEntry {
     uint64_t start_time_ns, end_time_ns, chunk_offset, chunk_length;
     std::map<uint16_t, uint64_t> message_index_offsets;
-    uint64_t message_index_length, records_size;
+    uint64_t message_index_length, records_size, compressed_size;
   };
   bool emit(const std::string& bytes);  // write(2) all of it, advance offset_, extend data CRC
   void fail(const std::string& what);
@@ -67,6 +70,7 @@ class Writer {
   uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
   size_t chunk_messages_ = 0;
   std::string out_;  // reused serialization buffer
+  Compressor compressor_;
 };
 
 }  // namespace swiftlet::mcap

@@ -78,6 +78,10 @@ TEST(OfficialMcapReader, ReadsARecordedFlight) {
   std::set<std::string> official(j["channels"].begin(), j["channels"].end());
   EXPECT_EQ(official, topics);
   EXPECT_TRUE(official.count("/imu"));
+  // The recorder writes zstd chunks (the default), which the official reader decompressed.
+  EXPECT_EQ(j["compression"], nlohmann::json::array({"zstd"})) << out;
+  EXPECT_EQ(ours.chunk_compression.size(), 1u);
+  EXPECT_EQ(ours.chunk_compression.count("zstd"), 1u);
 }
 
 }  // namespace

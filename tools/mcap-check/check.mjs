@@ -5,10 +5,23 @@
 //   {"messages": N, "channels": [topic...], "schemas": [name...], "per_channel": {topic: n}, ...}
 // Default: McapIndexedReader (footer -> summary -> chunk indexes). --streaming: McapStreamReader
 // fed the whole file; it stops at the first incomplete record (a truncated recording) and we
-// report what it decoded up to there ("complete": false, "error" if it threw).
+// report what it decoded up to there ("complete": false, "error" if it threw). Compressed chunks
+// ("zstd", "lz4" frames) are decompressed with the WebAssembly builds of the reference libraries
+// that Foxglove uses (@foxglove/wasm-zstd, @foxglove/wasm-lz4); "compression" lists the chunk
+// compressions met ("" = none).
 // Usage: node check.mjs FILE [--streaming]
 import { open, readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import zstd from "@foxglove/wasm-zstd";
+import lz4 from "@foxglove/wasm-lz4";
+
+await Promise.all([zstd.isLoaded, lz4.isLoaded]);
+// @mcap/core calls these with a chunk's records and its uncompressed_size.
+const decompressHandlers = {
+  zstd: (buffer, size) => zstd.decompress(buffer, Number(size)),
+  lz4: (buffer, size) => lz4(buffer, Number(size)),
+};
+const compressions = new Set();
 
 function summarize(schemas, channels, perChannelId, messages) {
   const perChannel = {};
@@ -21,6 +34,7 @@ function summarize(schemas, channels, perChannelId, messages) {
     channels: [...channels.values()].sort((a, b) => a.id - b.id).map((c) => c.topic),
     schemas: [...schemas.values()].sort((a, b) => a.id - b.id).map((s) => s.name),
     per_channel: perChannel,
+    compression: [...compressions].sort(),
   };
 }
 
@@ -37,7 +51,8 @@ async function readIndexed(path) {
         return buffer;
       },
     };
-    const reader = await McapIndexedReader.Initialize({ readable });
+    const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+    for (const chunk of reader.chunkIndexes) compressions.add(chunk.compression);
     const perChannelId = new Map();
     let messages = 0;
     for await (const message of reader.readMessages({ validateCrcs: true })) {
@@ -59,7 +74,7 @@ async function readIndexed(path) {
 
 async function readStreaming(path) {
   const bytes = new Uint8Array(await readFile(path));
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers, includeChunks: true });
   const schemas = new Map();
   const channels = new Map();
   const perChannelId = new Map();
@@ -68,7 +83,8 @@ async function readStreaming(path) {
   try {
     reader.append(bytes);
     for (let record; (record = reader.nextRecord()); ) {
-      if (record.type === "Schema") schemas.set(record.id, record);
+      if (record.type === "Chunk") compressions.add(record.compression);
+      else if (record.type === "Schema") schemas.set(record.id, record);
       else if (record.type === "Channel") channels.set(record.id, record);
       else if (record.type === "Message") {
         messages += 1;

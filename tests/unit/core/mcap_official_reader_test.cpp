@@ -2,6 +2,8 @@
 // Our MCAP files read by the official TypeScript library (@mcap/core via
 // tools/mcap-check/check.mjs): the indexed reader must see every message, channel and per-channel
 // count we wrote; its streaming reader on a copy cut mid-file must get exactly the complete chunks.
+// For uncompressed, zstd (our default) and lz4 chunks, which it decompresses with the reference
+// libraries (WebAssembly builds, as Foxglove does).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -40,8 +42,10 @@ bool run(const std::string& command, std::string& output) {
 void require_node() {
   std::string out;
   ASSERT_TRUE(run("node --version 2>/dev/null", out)) << "node is missing: run make deps";
-  ASSERT_TRUE(std::filesystem::exists(std::string(SWIFTLET_SOURCE_DIR) + "/tools/mcap-check/node_modules/@mcap/core"))
-      << "tools/mcap-check/node_modules is missing: run make deps";
+  for (const char* package : {"@mcap/core", "@foxglove/wasm-zstd", "@foxglove/wasm-lz4"}) {
+    ASSERT_TRUE(std::filesystem::exists(std::string(SWIFTLET_SOURCE_DIR) + "/tools/mcap-check/node_modules/" + package))
+        << "tools/mcap-check/node_modules/" << package << " is missing: run make deps";
+  }
 }
 
 nlohmann::json check(const std::string& path, bool streaming) {
@@ -53,15 +57,23 @@ nlohmann::json check(const std::string& path, bool streaming) {
   return j;
 }
 
-TEST(McapOfficialReader, IndexedAndStreamingReadOurLog) {
+std::string label(Compression c) { return c == Compression::None ? "none" : std::string(compression_name(c)); }
+
+std::string param_label(const ::testing::TestParamInfo<Compression>& p) { return label(p.param); }
+
+class McapOfficialReader : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(McapOfficialReader, IndexedAndStreamingReadOurLog) {
   require_node();
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("swiftlet_" + std::to_string(::getpid()) + "_official.mcap")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("swiftlet_" + std::to_string(::getpid()) + "_official_" + label(GetParam()) + ".mcap"))
+                               .string();
   const std::string cut_path = path + ".cut";
   Writer w;
   std::string error;
   Writer::Options options;
   options.chunk_size_bytes = 8 * 1024;
+  options.compression = GetParam();
   ASSERT_TRUE(w.open(path, options, error)) << error;
   const uint16_t imu = w.add_schema("swiftlet.ImuSample", "jsonschema", R"({"type":"object"})");
   const uint16_t est = w.add_schema("swiftlet.StateEstimate", "jsonschema", R"({"type":"object"})");
@@ -89,9 +101,12 @@ TEST(McapOfficialReader, IndexedAndStreamingReadOurLog) {
   EXPECT_EQ(indexed["schemas"], nlohmann::json({"swiftlet.ImuSample", "swiftlet.StateEstimate"}));
   for (const auto& [topic, count] : per_channel) EXPECT_EQ(indexed["per_channel"].value(topic, 0), count) << topic;
   EXPECT_EQ(indexed.value("statistics_message_count", -1), 3000);
+  const nlohmann::json compression = nlohmann::json::array({std::string(compression_name(GetParam()))});
+  EXPECT_EQ(indexed["compression"], compression) << indexed.dump();
   const nlohmann::json streamed = check(path, true);
   EXPECT_EQ(streamed.value("messages", -1), 3000);
   EXPECT_TRUE(streamed.value("complete", false));
+  EXPECT_EQ(streamed["compression"], compression) << streamed.dump();
 
   // Cut in the middle: find chunk ends by walking the top-level records.
   const std::string bytes = slurp(path);
@@ -117,6 +132,10 @@ TEST(McapOfficialReader, IndexedAndStreamingReadOurLog) {
   std::filesystem::remove(path);
   std::filesystem::remove(cut_path);
 }
+
+INSTANTIATE_TEST_SUITE_P(Codecs, McapOfficialReader,
+                         ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4),
+                         param_label);
 
 }  // namespace
 }  // namespace swiftlet::mcap

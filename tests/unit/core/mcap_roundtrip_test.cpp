@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// MCAP writer/reader round trip: several schemas and channels, 10k messages over many chunks;
-// strict, indexed and streaming reads must return what was written, Statistics must count it.
+// MCAP writer/reader round trip: several schemas and channels, 10k messages over many chunks,
+// uncompressed, zstd and lz4; strict, indexed and streaming reads must return what was written,
+// Statistics must count it, and every chunk must be stored with the compression asked for.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -26,13 +27,16 @@ struct Written {
   size_t chunks = 0;
 };
 
-Written write_log(const std::string& path, size_t n_messages, size_t chunk_size) {
+Written write_log(const std::string& path, size_t n_messages, size_t chunk_size, Compression compression,
+                  int level = 0) {
   Written w;
   Writer writer;
   std::string error;
   Writer::Options options;
   options.profile = "x-swiftlet";
   options.chunk_size_bytes = chunk_size;
+  options.compression = compression;
+  options.compression_level = level;
   EXPECT_TRUE(writer.open(path, options, error)) << error;
   const char* names[] = {"swiftlet.ImuSample", "swiftlet.StateEstimate", "swiftlet.Reference"};
   for (const char* name : names) {
@@ -67,9 +71,15 @@ Written write_log(const std::string& path, size_t n_messages, size_t chunk_size)
   return w;
 }
 
-TEST(McapRoundTrip, StrictIndexedAndStreamingReturnWhatWasWritten) {
-  const std::string path = temp_path("roundtrip.mcap");
-  const Written w = write_log(path, 10000, 32 * 1024);
+std::string compression_label(const ::testing::TestParamInfo<Compression>& info) {
+  return info.param == Compression::None ? "none" : std::string(compression_name(info.param));
+}
+
+class McapRoundTripCompressed : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(McapRoundTripCompressed, StrictIndexedAndStreamingReturnWhatWasWritten) {
+  const std::string path = temp_path("roundtrip_" + compression_label({GetParam(), 0}) + ".mcap");
+  const Written w = write_log(path, 10000, 32 * 1024, GetParam());
   ASSERT_GT(w.chunks, 5u);
 
   LogContents strict, indexed;
@@ -89,12 +99,37 @@ TEST(McapRoundTrip, StrictIndexedAndStreamingReturnWhatWasWritten) {
     EXPECT_TRUE(c->statistics.present);
     EXPECT_EQ(c->statistics.message_count, 10000u);
     EXPECT_EQ(c->statistics.chunk_count, w.chunks);
+    const std::map<std::string, uint32_t> by_compression{{std::string(compression_name(GetParam())), w.chunks}};
+    EXPECT_EQ(c->chunk_compression, by_compression);
   }
   std::map<uint16_t, uint64_t> counts;
   for (const auto& m : w.messages) ++counts[m.channel_id];
   EXPECT_EQ(strict.statistics.channel_message_counts, counts);
   EXPECT_EQ(indexed.statistics.channel_message_counts, counts);
   std::filesystem::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, McapRoundTripCompressed,
+                         ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4), compression_label);
+
+TEST(McapRoundTrip, DefaultIsZstdAndOtherLevelsRoundTrip) {
+  EXPECT_EQ(Writer::Options{}.compression, Compression::Zstd);
+  const struct {
+    Compression compression;
+    int level;
+  } cases[] = {{Compression::Zstd, 9}, {Compression::Zstd, -5}, {Compression::Lz4, 9}};  // lz4 9: HC
+  for (const auto& k : cases) {
+    const std::string path = temp_path("levels.mcap");
+    const Written w = write_log(path, 2000, 16 * 1024, k.compression, k.level);
+    LogContents strict, indexed;
+    ReadError error;
+    ASSERT_TRUE(read_log(path, strict, error)) << error.what << " @" << error.offset;
+    ASSERT_TRUE(read_log_indexed(path, indexed, error)) << error.what << " @" << error.offset;
+    EXPECT_TRUE(strict.messages == w.messages) << k.level;
+    EXPECT_TRUE(indexed.messages == w.messages) << k.level;
+    EXPECT_EQ(strict.chunk_compression.count(std::string(compression_name(k.compression))), 1u);
+    std::filesystem::remove(path);
+  }
 }
 
 TEST(McapRoundTrip, EmptyLogIsValid) {
