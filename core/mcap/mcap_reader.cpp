@@ -3,7 +3,8 @@
 // a chunk's schemas, channels and messages are committed only once the whole chunk record is
 // present, decompresses and its CRC matches, so the streaming result of a cut file is exactly the
 // complete chunks before the cut; strict additionally requires the scan to reach a consistent
-// footer.
+// footer. The summary section is parsed in one place (parse_summary) for the scan and the indexed
+// reader, which then check it against the data section in their own way.
 #include "core/mcap/mcap_reader.hpp"
 
 #include <zlib.h>
@@ -473,9 +474,133 @@ bool check_summary_offset(const Bytes& f, const Record& r, uint64_t summary_star
   return true;
 }
 
+// The summary section, the summary offset section and the footer, as the one parser both the
+// in-order scan and the indexed reader use. What it checks needs nothing from the data section.
+struct Summary {
+  std::vector<std::pair<Schema, uint64_t>> schemas;  // with the offset of each record
+  std::vector<std::pair<ChannelInfo, uint64_t>> channels;
+  std::vector<ChunkIndexRecord> chunk_indexes;
+  Statistics stats;
+  uint64_t stats_offset = 0;
+  uint64_t footer_offset = 0;
+};
+
+// Walks the records from `start` (right after DataEnd) to the Footer, which must be followed by
+// the trailing magic and the end of the file: summary records first, then SummaryOffset records.
+// The Footer's summary_start / summary_offset_start must point at the first of each (0 if none),
+// its CRC must match, each SummaryOffset group must hold only its opcode, and there is at most
+// one Statistics record. If the file ends with a footer, its CRC is checked before anything
+// else, so damage to the summary is reported as a CRC mismatch, not as whatever record the
+// damage made; a cut file has no footer there, and the walk reports where it ends.
+bool parse_summary(const Bytes& f, uint64_t start, Summary& s, ReadError& e) {
+  const size_t size = f.size();
+  const size_t footer_size = kRecordPrefixSize + kFooterContentSize;
+  if (size >= start + footer_size + kMagicSize &&
+      std::equal(kMagic, kMagic + kMagicSize, f.end() - static_cast<std::ptrdiff_t>(kMagicSize),
+                 [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
+    const uint64_t at = size - kMagicSize - footer_size;
+    Record r;
+    Footer footer;
+    ReadError ignored;  // anything wrong here is reported by the walk below
+    if (read_record(f.data(), static_cast<size_t>(at), size - kMagicSize, 0, r, ignored) &&
+        r.op == static_cast<uint8_t>(Opcode::kFooter) && parse_footer(r, footer, ignored) && footer.summary_crc != 0) {
+      const uint64_t from =
+          footer.summary_start ? footer.summary_start : (footer.summary_offset_start ? footer.summary_offset_start : at);
+      // A `from` outside [start, footer] cannot match the records the walk finds: reported there.
+      if (from >= start && from <= at &&
+          crc_of(f.data() + from, static_cast<size_t>(at + kRecordPrefixSize + 16 - from)) != footer.summary_crc) {
+        return fail(e, at, "summary CRC mismatch (Footer" + at_byte(at) + ")");
+      }
+    }
+  }
+  uint64_t first_summary = 0, first_offset_record = 0;
+  std::vector<Record> records, offset_records;
+  Record r;
+  for (uint64_t pos = start;;) {
+    if (!read_record(f.data(), static_cast<size_t>(pos), size, 0, r, e)) return false;
+    const Opcode op = static_cast<Opcode>(r.op);
+    if (op == Opcode::kFooter) break;
+    if (op == Opcode::kSummaryOffset) {
+      if (first_offset_record == 0) first_offset_record = r.offset;
+      offset_records.push_back(r);
+    } else {
+      if (first_offset_record != 0) {
+        return fail(e, r.offset, std::string(op_name(r.op)) + " record" + at_byte(r.offset) + " after the summary offsets");
+      }
+      if (first_summary == 0) first_summary = r.offset;
+      records.push_back(r);
+    }
+    pos = r.end();
+  }
+  Footer footer;
+  if (!parse_footer(r, footer, e)) return false;
+  s.footer_offset = r.offset;
+  if (r.end() + kMagicSize != size ||
+      !std::equal(kMagic, kMagic + kMagicSize, f.begin() + static_cast<std::ptrdiff_t>(r.end()),
+                  [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
+    if (r.end() + kMagicSize > size) {
+      return fail(e, r.end(), "truncated record" + at_byte(r.end()) + ": need " + std::to_string(kMagicSize) +
+                                  " bytes of trailing magic, " + std::to_string(size - r.end()) + " left");
+    }
+    return fail(e, r.end(), "expected trailing magic and end of file" + at_byte(r.end()));
+  }
+  if (footer.summary_start != first_summary) {
+    return fail(e, s.footer_offset, "Footer summary_start " + std::to_string(footer.summary_start) +
+                                        " != first summary record" + at_byte(first_summary));
+  }
+  if (footer.summary_offset_start != first_offset_record) {
+    return fail(e, s.footer_offset, "Footer summary_offset_start " + std::to_string(footer.summary_offset_start) +
+                                        " != first SummaryOffset record" + at_byte(first_offset_record));
+  }
+  // The CRC was checked above: this footer is the one at the end of the file, and its offsets
+  // were just found to be those of the first records, as the check assumed.
+  for (const Record& rec : records) {
+    switch (static_cast<Opcode>(rec.op)) {
+      case Opcode::kSchema: {
+        Schema schema;
+        if (!parse_schema(rec, schema, e)) return false;
+        s.schemas.emplace_back(std::move(schema), rec.offset);
+        break;
+      }
+      case Opcode::kChannel: {
+        ChannelInfo ch;
+        if (!parse_channel(rec, ch, e)) return false;
+        s.channels.emplace_back(std::move(ch), rec.offset);
+        break;
+      }
+      case Opcode::kChunkIndex: {
+        ChunkIndexRecord ci;
+        if (!parse_chunk_index(rec, ci, e)) return false;
+        s.chunk_indexes.push_back(std::move(ci));
+        break;
+      }
+      case Opcode::kStatistics:
+        if (s.stats.present) return fail(e, rec.offset, "second Statistics record" + at_byte(rec.offset));
+        if (!parse_statistics(rec, s.stats, e)) return false;
+        s.stats_offset = rec.offset;
+        break;
+      case Opcode::kAttachmentIndex:
+      case Opcode::kMetadataIndex:
+        break;  // not produced by our writer; allowed by the format
+      default:
+        if (rec.op < 0x80) {
+          return fail(e, rec.offset, std::string("unexpected ") + op_name(rec.op) + " record in the summary" +
+                                         at_byte(rec.offset));
+        }
+        break;  // application extension: skip
+    }
+  }
+  const uint64_t summary_end = first_offset_record ? first_offset_record : s.footer_offset;
+  for (const Record& so : offset_records) {
+    if (!check_summary_offset(f, so, start, summary_end, e)) return false;
+  }
+  return true;
+}
+
 // The in-order scan shared by read_log and read_log_streaming. Messages, schemas and channels are
 // committed to `out`/`dict` record by record (chunks atomically), so on failure they hold exactly
-// what came before the problem.
+// what came before the problem. After DataEnd, parse_summary() and the checks of the summary
+// against what the data section held.
 bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
   const size_t size = f.size();
   if (size < kMagicSize) {
@@ -583,104 +708,26 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
     }
   }
 
-  // Summary and summary offset sections, up to the footer.
+  // Summary, checked against the data section: a copy of each schema and channel seen there, one
+  // ChunkIndex per chunk that matches it, statistics that count what was read.
   const uint64_t summary_start = r.end();
-  uint64_t first_summary = 0, first_offset_record = 0;
-  std::vector<ChunkIndexRecord> chunk_indexes;
-  std::vector<Record> offset_records;
+  Summary summary;
+  if (!parse_summary(f, summary_start, summary, e)) return false;
+  for (const auto& [s, offset] : summary.schemas) {
+    auto it = dict.schemas.find(s.id);
+    if (it == dict.schemas.end() || !(it->second == s)) {
+      return fail(e, offset, "summary Schema " + std::to_string(s.id) + at_byte(offset) + " is not in the data section");
+    }
+  }
   std::set<uint16_t> summary_channels;
-  Statistics stats;
-  uint64_t stats_offset = 0;
-  pos = summary_start;
-  Footer footer;
-  for (;;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), size, 0, r, e)) return false;
-    const Opcode op = static_cast<Opcode>(r.op);
-    if (op == Opcode::kFooter) {
-      if (!parse_footer(r, footer, e)) return false;
-      break;
+  for (const auto& [ch, offset] : summary.channels) {
+    auto it = dict.channels.find(ch.id);
+    if (it == dict.channels.end() || !(it->second == ch)) {
+      return fail(e, offset, "summary Channel " + std::to_string(ch.id) + at_byte(offset) + " is not in the data section");
     }
-    if (op == Opcode::kSummaryOffset) {
-      if (first_offset_record == 0) first_offset_record = r.offset;
-      offset_records.push_back(r);
-    } else {
-      if (first_offset_record != 0) {
-        return fail(e, r.offset, std::string(op_name(r.op)) + " record" + at_byte(r.offset) + " after the summary offsets");
-      }
-      if (first_summary == 0) first_summary = r.offset;
-    }
-    switch (op) {
-      case Opcode::kSchema: {
-        Schema s;
-        if (!parse_schema(r, s, e)) return false;
-        auto it = dict.schemas.find(s.id);
-        if (it == dict.schemas.end() || !(it->second == s)) {
-          return fail(e, r.offset, "summary Schema " + std::to_string(s.id) + at_byte(r.offset) + " is not in the data section");
-        }
-        break;
-      }
-      case Opcode::kChannel: {
-        ChannelInfo ch;
-        if (!parse_channel(r, ch, e)) return false;
-        auto it = dict.channels.find(ch.id);
-        if (it == dict.channels.end() || !(it->second == ch)) {
-          return fail(e, r.offset, "summary Channel " + std::to_string(ch.id) + at_byte(r.offset) + " is not in the data section");
-        }
-        summary_channels.insert(ch.id);
-        break;
-      }
-      case Opcode::kChunkIndex: {
-        ChunkIndexRecord ci;
-        if (!parse_chunk_index(r, ci, e)) return false;
-        chunk_indexes.push_back(std::move(ci));
-        break;
-      }
-      case Opcode::kStatistics:
-        if (stats.present) return fail(e, r.offset, "second Statistics record" + at_byte(r.offset));
-        if (!parse_statistics(r, stats, e)) return false;
-        stats_offset = r.offset;
-        break;
-      case Opcode::kSummaryOffset:
-      case Opcode::kAttachmentIndex:
-      case Opcode::kMetadataIndex:
-        break;
-      default:
-        if (r.op < 0x80) {
-          return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record in the summary" + at_byte(r.offset));
-        }
-        break;
-    }
-    pos = r.end();
+    summary_channels.insert(ch.id);
   }
-  const uint64_t footer_offset = r.offset;
-  if (r.end() + kMagicSize != size ||
-      !std::equal(kMagic, kMagic + kMagicSize, f.begin() + static_cast<std::ptrdiff_t>(r.end()),
-                  [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
-    if (r.end() + kMagicSize > size) {
-      return fail(e, r.end(), "truncated record" + at_byte(r.end()) + ": need " + std::to_string(kMagicSize) +
-                                  " bytes of trailing magic, " + std::to_string(size - r.end()) + " left");
-    }
-    return fail(e, r.end(), "expected trailing magic and end of file" + at_byte(r.end()));
-  }
-  if (footer.summary_start != first_summary) {
-    return fail(e, footer_offset, "Footer summary_start " + std::to_string(footer.summary_start) +
-                                      " != first summary record" + at_byte(first_summary));
-  }
-  if (footer.summary_offset_start != first_offset_record) {
-    return fail(e, footer_offset, "Footer summary_offset_start " + std::to_string(footer.summary_offset_start) +
-                                      " != first SummaryOffset record" + at_byte(first_offset_record));
-  }
-  if (footer.summary_crc != 0) {
-    const uint64_t from = first_summary ? first_summary : (first_offset_record ? first_offset_record : footer_offset);
-    const uint64_t to = footer_offset + kRecordPrefixSize + 16;
-    if (crc_of(f.data() + from, static_cast<size_t>(to - from)) != footer.summary_crc) {
-      return fail(e, footer_offset, "summary CRC mismatch (Footer" + at_byte(footer_offset) + ")");
-    }
-  }
-  const uint64_t summary_end = first_offset_record ? first_offset_record : footer_offset;
-  for (const auto& so : offset_records) {
-    if (!check_summary_offset(f, so, summary_start, summary_end, e)) return false;
-  }
+  const auto& chunk_indexes = summary.chunk_indexes;
   if (!chunk_indexes.empty()) {
     if (chunk_indexes.size() != chunks.size()) {
       return fail(e, chunk_indexes.front().offset, "summary has " + std::to_string(chunk_indexes.size()) +
@@ -693,15 +740,15 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
       }
     }
   }
-  if (!chunk_indexes.empty() || !stats.channel_message_counts.empty()) {
+  if (!chunk_indexes.empty() || !summary.stats.channel_message_counts.empty()) {
     for (const auto& [id, ch] : dict.channels) {
       if (summary_channels.count(id) == 0) {
         return fail(e, summary_start, "summary lacks a copy of Channel " + std::to_string(id));
       }
     }
   }
-  if (!check_statistics(stats, out.messages, chunks.size(), e, stats_offset)) return false;
-  out.statistics = stats;
+  if (!check_statistics(summary.stats, out.messages, chunks.size(), e, summary.stats_offset)) return false;
+  out.statistics = summary.stats;
   out.complete = true;
   return true;
 }
@@ -760,11 +807,8 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
       summary_end > footer_offset) {
     return fail(e, footer_offset, "Footer" + at_byte(footer_offset) + ": summary offsets out of range");
   }
-  if (footer.summary_crc != 0 &&
-      crc_of(f.data() + footer.summary_start, static_cast<size_t>(footer_offset + kRecordPrefixSize + 16 - footer.summary_start)) !=
-          footer.summary_crc) {
-    return fail(e, footer_offset, "summary CRC mismatch (Footer" + at_byte(footer_offset) + ")");
-  }
+  Summary summary;  // its walk ends at this footer: parse_summary() requires the magic and EOF after it
+  if (!parse_summary(f, footer.summary_start, summary, e)) return false;
   // Header, and DataEnd right before the summary (its CRC covers the data section).
   if (!read_record(f.data(), kMagicSize, static_cast<size_t>(footer.summary_start), 0, r, e)) return false;
   if (r.op != static_cast<uint8_t>(Opcode::kHeader)) return fail(e, kMagicSize, "expected Header record at byte 8");
@@ -779,54 +823,15 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
     c.u32(data_crc);
   }
 
+  // Schemas and channels come from the summary; chunks are read through their indexes.
   Dictionary dict;
-  std::vector<ChunkIndexRecord> chunk_indexes;
-  Statistics stats;
-  uint64_t stats_offset = footer.summary_start;
-  for (uint64_t pos = footer.summary_start; pos < summary_end;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), static_cast<size_t>(summary_end), 0, r, e)) return false;
-    switch (static_cast<Opcode>(r.op)) {
-      case Opcode::kSchema: {
-        Schema s;
-        if (!parse_schema(r, s, e) || !dict.add_schema(s, r.offset, e)) return false;
-        break;
-      }
-      case Opcode::kChannel: {
-        ChannelInfo ch;
-        if (!parse_channel(r, ch, e) || !dict.add_channel(ch, r.offset, e)) return false;
-        break;
-      }
-      case Opcode::kChunkIndex: {
-        ChunkIndexRecord ci;
-        if (!parse_chunk_index(r, ci, e)) return false;
-        chunk_indexes.push_back(std::move(ci));
-        break;
-      }
-      case Opcode::kStatistics:
-        if (stats.present) return fail(e, r.offset, "second Statistics record" + at_byte(r.offset));
-        if (!parse_statistics(r, stats, e)) return false;
-        stats_offset = r.offset;
-        break;
-      case Opcode::kAttachmentIndex:
-      case Opcode::kMetadataIndex:
-        break;
-      default:
-        if (r.op < 0x80) {
-          return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record in the summary" + at_byte(r.offset));
-        }
-        break;
-    }
-    pos = r.end();
+  for (const auto& [s, offset] : summary.schemas) {
+    if (!dict.add_schema(s, offset, e)) return false;
   }
-  for (uint64_t pos = footer.summary_offset_start; footer.summary_offset_start != 0 && pos < footer_offset;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), static_cast<size_t>(footer_offset), 0, r, e)) return false;
-    if (r.op != static_cast<uint8_t>(Opcode::kSummaryOffset)) {
-      return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record among the summary offsets" + at_byte(r.offset));
-    }
-    if (!check_summary_offset(f, r, footer.summary_start, summary_end, e)) return false;
-    pos = r.end();
+  for (const auto& [ch, offset] : summary.channels) {
+    if (!dict.add_channel(ch, offset, e)) return false;
   }
-
+  std::vector<ChunkIndexRecord>& chunk_indexes = summary.chunk_indexes;
   std::sort(chunk_indexes.begin(), chunk_indexes.end(),
             [](const ChunkIndexRecord& a, const ChunkIndexRecord& b) { return a.chunk_offset < b.chunk_offset; });
   uint64_t previous_end = kMagicSize;
@@ -874,11 +879,11 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
     }
     commit_chunk(c, out);
   }
-  if (!check_statistics(stats, out.messages, chunk_indexes.size(), e, stats_offset)) return false;
+  if (!check_statistics(summary.stats, out.messages, chunk_indexes.size(), e, summary.stats_offset)) return false;
   if (data_crc != 0 && data_crc != crc_of(f.data(), static_cast<size_t>(data_end_offset))) {
     return fail(e, data_end_offset, "data section CRC mismatch" + at_byte(data_end_offset));
   }
-  out.statistics = stats;
+  out.statistics = summary.stats;
   finish(dict, out);
   out.complete = true;
   return true;
