@@ -23,7 +23,7 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("swiftlet_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
-TEST(McapCompression, UncompressedReplayFixtureReadsWithEveryReader) {
+TEST(McapCompression, ReplayFixtureReadsWithEveryReader) {
   LogContents strict, indexed;
   ReadError error;
   ASSERT_TRUE(read_log(kFixture, strict, error)) << error.what << " @" << error.offset;
@@ -35,8 +35,11 @@ TEST(McapCompression, UncompressedReplayFixtureReadsWithEveryReader) {
     EXPECT_TRUE(c->complete);
     EXPECT_EQ(c->messages.size(), 4184u);
     EXPECT_EQ(c->channels.size(), 9u);
+    // The committed fixture was recorded before chunks were compressed: "" (none). One re-recorded
+    // with tools/regen-replay-fixture.sh is zstd; either must read.
     ASSERT_EQ(c->chunk_compression.size(), 1u);
-    EXPECT_EQ(c->chunk_compression.begin()->first, "");  // written before compression existed
+    const std::string kind = c->chunk_compression.begin()->first;
+    EXPECT_TRUE(kind.empty() || kind == "zstd") << kind;
   }
   EXPECT_TRUE(strict.messages == indexed.messages);
   EXPECT_TRUE(strict.messages == streaming.messages);
