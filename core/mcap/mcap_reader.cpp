@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // MCAP readers (see mcap_reader.hpp). The strict and streaming readers share one in-order scan:
 // a chunk's schemas, channels and messages are committed only once the whole chunk record is
-// present and its CRC matches, so the streaming result of a cut file is exactly the complete
-// chunks before the cut; strict additionally requires the scan to reach a consistent footer.
+// present, decompresses and its CRC matches, so the streaming result of a cut file is exactly the
+// complete chunks before the cut; strict additionally requires the scan to reach a consistent
+// footer. The summary section is parsed in one place (parse_summary) for the scan and the indexed
+// reader, which then check it against the data section in their own way.
 #include "core/mcap/mcap_reader.hpp"
 
 #include <zlib.h>
@@ -13,6 +15,7 @@
 #include <string_view>
 #include <utility>
 
+#include "core/mcap/mcap_compression.hpp"
 #include "core/mcap/mcap_records.hpp"
 
 namespace swiftlet::mcap {
@@ -257,39 +260,65 @@ struct Dictionary {
   }
 };
 
-// What a decoded chunk held: messages (file order) and, by offset in its records, each message's
-// (channel, log_time) so message indexes can be checked against it.
+// Where a chunk is and what its header says; what ChunkIndex records are checked against.
+struct ChunkInfo {
+  uint64_t offset = 0, length = 0, start_time = 0, end_time = 0;
+  std::string compression;
+  uint64_t compressed_size = 0, uncompressed_size = 0;
+};
+
+// What a decoded chunk held: messages (file order) and, by offset in its (uncompressed) records,
+// each message's (channel, log_time) so message indexes can be checked against it.
 struct DecodedChunk {
-  uint64_t offset = 0, length = 0, start_time = 0, end_time = 0, records_size = 0;
+  ChunkInfo info;
   std::vector<Message> messages;
   std::map<uint64_t, std::pair<uint16_t, uint64_t>> message_at;
   std::set<uint16_t> channels_used;
 };
 
-// Decodes a Chunk record; `dict` gains the chunk's Schema/Channel records only on success.
+// Decodes a Chunk record (decompressing its records if needed); `dict` gains the chunk's
+// Schema/Channel records only on success. Every error is reported at the chunk's offset or, for
+// an uncompressed chunk, at the offending record inside it.
 bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadError& e) {
   ByteCursor c = r.cursor();
-  uint64_t uncompressed_size = 0, records_length = 0;
+  ChunkInfo& info = out.info;
+  uint64_t records_length = 0;
   uint32_t crc = 0;
-  std::string compression;
-  if (!c.u64(out.start_time) || !c.u64(out.end_time) || !c.u64(uncompressed_size) || !c.u32(crc) ||
-      !c.str(compression) || !c.u64(records_length)) {
+  if (!c.u64(info.start_time) || !c.u64(info.end_time) || !c.u64(info.uncompressed_size) || !c.u32(crc) ||
+      !c.str(info.compression) || !c.u64(records_length)) {
     return bad_field(e, r, "the chunk header");
   }
   if (records_length > c.remaining()) {
     return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": records length " + std::to_string(records_length) +
                                  " exceeds the " + std::to_string(c.remaining()) + " bytes left in the record");
   }
-  if (!compression.empty()) {
-    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + " uses unsupported compression '" + compression + "'");
-  }
-  if (uncompressed_size != records_length) {
-    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": uncompressed_size " + std::to_string(uncompressed_size) +
-                                 " != records length " + std::to_string(records_length));
+  Compression kind = Compression::None;
+  if (!compression_from_name(info.compression, kind)) {
+    return fail(e, r.offset, "Chunk" + at_byte(r.offset) + " uses unknown compression '" + info.compression +
+                                 "' (this reader knows none, zstd and lz4)");
   }
   const uint8_t* records = c.here();
-  const size_t size = static_cast<size_t>(records_length);
-  const uint64_t records_file_offset = r.content_offset() + c.pos();
+  size_t size = static_cast<size_t>(records_length);
+  // Inner records are located by file offset when stored as they are, by offset in the
+  // decompressed records otherwise (then errors are reported at the chunk).
+  uint64_t records_file_offset = r.content_offset() + c.pos();
+  Bytes decompressed;
+  if (kind == Compression::None) {
+    if (info.uncompressed_size != records_length) {
+      return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": uncompressed_size " +
+                                   std::to_string(info.uncompressed_size) + " != records length " +
+                                   std::to_string(records_length));
+    }
+  } else {
+    std::string why;
+    if (!decompress(kind, records, size, info.uncompressed_size, decompressed, why)) {
+      return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": its " + info.compression + " records (" +
+                                   std::to_string(records_length) + " bytes) do not decompress: " + why);
+    }
+    records = decompressed.data();
+    size = decompressed.size();
+    records_file_offset = 0;
+  }
   if (crc != 0) {
     const uint32_t actual = crc_of(records, size);
     if (actual != crc) {
@@ -297,30 +326,38 @@ bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadErro
                                    ", computed " + std::to_string(actual));
     }
   }
-  out.offset = r.offset;
-  out.length = r.end() - r.offset;
-  out.records_size = records_length;
+  auto inside = [&](bool ok) {
+    if (!ok && kind != Compression::None) {
+      e.what = "Chunk" + at_byte(r.offset) + ", in its decompressed records: " + e.what;
+      e.offset = r.offset;
+    }
+    return ok;
+  };
+  info.offset = r.offset;
+  info.length = r.end() - r.offset;
+  info.compressed_size = records_length;
   Dictionary local = dict;
   uint64_t t_min = 0, t_max = 0;
   for (size_t pos = 0; pos < size;) {
     Record in;
-    if (!read_record(records, pos, size, records_file_offset, in, e)) return false;
+    if (!inside(read_record(records, pos, size, records_file_offset, in, e))) return false;
     switch (static_cast<Opcode>(in.op)) {
       case Opcode::kSchema: {
         Schema s;
-        if (!parse_schema(in, s, e) || !local.add_schema(s, in.offset, e)) return false;
+        if (!inside(parse_schema(in, s, e) && local.add_schema(s, in.offset, e))) return false;
         break;
       }
       case Opcode::kChannel: {
         ChannelInfo ch;
-        if (!parse_channel(in, ch, e) || !local.add_channel(ch, in.offset, e)) return false;
+        if (!inside(parse_channel(in, ch, e) && local.add_channel(ch, in.offset, e))) return false;
         break;
       }
       case Opcode::kMessage: {
         Message m;
-        if (!parse_message(in, m, e)) return false;
+        if (!inside(parse_message(in, m, e))) return false;
         if (local.channels.count(m.channel_id) == 0) {
-          return fail(e, in.offset, "Message" + at_byte(in.offset) + " on unknown channel " + std::to_string(m.channel_id));
+          return inside(fail(e, in.offset, "Message" + at_byte(in.offset) + " on unknown channel " +
+                                               std::to_string(m.channel_id)));
         }
         if (out.messages.empty() || m.log_time_ns < t_min) t_min = m.log_time_ns;
         if (out.messages.empty() || m.log_time_ns > t_max) t_max = m.log_time_ns;
@@ -330,15 +367,15 @@ bool decode_chunk(const Record& r, Dictionary& dict, DecodedChunk& out, ReadErro
         break;
       }
       default:
-        return fail(e, in.offset, std::string("unexpected ") + op_name(in.op) + " record inside the chunk" +
-                                      at_byte(in.offset));
+        return inside(fail(e, in.offset, std::string("unexpected ") + op_name(in.op) + " record inside the chunk" +
+                                             at_byte(in.offset)));
     }
     pos = static_cast<size_t>(in.end() - records_file_offset);
   }
-  if (t_min != out.start_time || t_max != out.end_time) {
+  if (t_min != info.start_time || t_max != info.end_time) {
     return fail(e, r.offset, "Chunk" + at_byte(r.offset) + ": message time range [" + std::to_string(t_min) + ", " +
-                                 std::to_string(t_max) + "] != header [" + std::to_string(out.start_time) + ", " +
-                                 std::to_string(out.end_time) + "]");
+                                 std::to_string(t_max) + "] != header [" + std::to_string(info.start_time) + ", " +
+                                 std::to_string(info.end_time) + "]");
   }
   dict = std::move(local);
   return true;
@@ -351,7 +388,7 @@ bool check_message_index(const Record& r, const MessageIndexRecord& mi, const De
     if (it == chunk.message_at.end() || it->second.first != mi.channel_id || it->second.second != t) {
       return fail(e, r.offset, "MessageIndex" + at_byte(r.offset) + ": entry (" + std::to_string(t) + ", " +
                                    std::to_string(off) + ") does not match a message of channel " +
-                                   std::to_string(mi.channel_id) + " in the chunk" + at_byte(chunk.offset));
+                                   std::to_string(mi.channel_id) + " in the chunk" + at_byte(chunk.info.offset));
     }
   }
   size_t on_channel = 0;
@@ -362,6 +399,13 @@ bool check_message_index(const Record& r, const MessageIndexRecord& mi, const De
                                  std::to_string(on_channel));
   }
   return true;
+}
+
+// A decoded chunk's messages go to `out`; the chunk is counted by its compression.
+void commit_chunk(DecodedChunk& c, LogContents& out) {
+  for (auto& m : c.messages) out.messages.push_back(std::move(m));
+  c.messages.clear();
+  ++out.chunk_compression[c.info.compression];
 }
 
 void finish(const Dictionary& dict, LogContents& out) {
@@ -401,11 +445,11 @@ bool check_statistics(const Statistics& s, const std::vector<Message>& messages,
   return true;
 }
 
-bool same_chunk(const ChunkIndexRecord& ci, const DecodedChunk& c, const std::map<uint16_t, uint64_t>& mi_offsets,
+bool same_chunk(const ChunkIndexRecord& ci, const ChunkInfo& c, const std::map<uint16_t, uint64_t>& mi_offsets,
                 uint64_t mi_length) {
   return ci.chunk_offset == c.offset && ci.chunk_length == c.length && ci.start_time == c.start_time &&
-         ci.end_time == c.end_time && ci.compression.empty() && ci.compressed_size == c.records_size &&
-         ci.uncompressed_size == c.records_size &&
+         ci.end_time == c.end_time && ci.compression == c.compression && ci.compressed_size == c.compressed_size &&
+         ci.uncompressed_size == c.uncompressed_size &&
          (ci.message_index_offsets.empty() || (ci.message_index_offsets == mi_offsets && ci.message_index_length == mi_length));
 }
 
@@ -430,9 +474,133 @@ bool check_summary_offset(const Bytes& f, const Record& r, uint64_t summary_star
   return true;
 }
 
+// The summary section, the summary offset section and the footer, as the one parser both the
+// in-order scan and the indexed reader use. What it checks needs nothing from the data section.
+struct Summary {
+  std::vector<std::pair<Schema, uint64_t>> schemas;  // with the offset of each record
+  std::vector<std::pair<ChannelInfo, uint64_t>> channels;
+  std::vector<ChunkIndexRecord> chunk_indexes;
+  Statistics stats;
+  uint64_t stats_offset = 0;
+  uint64_t footer_offset = 0;
+};
+
+// Walks the records from `start` (right after DataEnd) to the Footer, which must be followed by
+// the trailing magic and the end of the file: summary records first, then SummaryOffset records.
+// The Footer's summary_start / summary_offset_start must point at the first of each (0 if none),
+// its CRC must match, each SummaryOffset group must hold only its opcode, and there is at most
+// one Statistics record. If the file ends with a footer, its CRC is checked before anything
+// else, so damage to the summary is reported as a CRC mismatch, not as whatever record the
+// damage made; a cut file has no footer there, and the walk reports where it ends.
+bool parse_summary(const Bytes& f, uint64_t start, Summary& s, ReadError& e) {
+  const size_t size = f.size();
+  const size_t footer_size = kRecordPrefixSize + kFooterContentSize;
+  if (size >= start + footer_size + kMagicSize &&
+      std::equal(kMagic, kMagic + kMagicSize, f.end() - static_cast<std::ptrdiff_t>(kMagicSize),
+                 [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
+    const uint64_t at = size - kMagicSize - footer_size;
+    Record r;
+    Footer footer;
+    ReadError ignored;  // anything wrong here is reported by the walk below
+    if (read_record(f.data(), static_cast<size_t>(at), size - kMagicSize, 0, r, ignored) &&
+        r.op == static_cast<uint8_t>(Opcode::kFooter) && parse_footer(r, footer, ignored) && footer.summary_crc != 0) {
+      const uint64_t from =
+          footer.summary_start ? footer.summary_start : (footer.summary_offset_start ? footer.summary_offset_start : at);
+      // A `from` outside [start, footer] cannot match the records the walk finds: reported there.
+      if (from >= start && from <= at &&
+          crc_of(f.data() + from, static_cast<size_t>(at + kRecordPrefixSize + 16 - from)) != footer.summary_crc) {
+        return fail(e, at, "summary CRC mismatch (Footer" + at_byte(at) + ")");
+      }
+    }
+  }
+  uint64_t first_summary = 0, first_offset_record = 0;
+  std::vector<Record> records, offset_records;
+  Record r;
+  for (uint64_t pos = start;;) {
+    if (!read_record(f.data(), static_cast<size_t>(pos), size, 0, r, e)) return false;
+    const Opcode op = static_cast<Opcode>(r.op);
+    if (op == Opcode::kFooter) break;
+    if (op == Opcode::kSummaryOffset) {
+      if (first_offset_record == 0) first_offset_record = r.offset;
+      offset_records.push_back(r);
+    } else {
+      if (first_offset_record != 0) {
+        return fail(e, r.offset, std::string(op_name(r.op)) + " record" + at_byte(r.offset) + " after the summary offsets");
+      }
+      if (first_summary == 0) first_summary = r.offset;
+      records.push_back(r);
+    }
+    pos = r.end();
+  }
+  Footer footer;
+  if (!parse_footer(r, footer, e)) return false;
+  s.footer_offset = r.offset;
+  if (r.end() + kMagicSize != size ||
+      !std::equal(kMagic, kMagic + kMagicSize, f.begin() + static_cast<std::ptrdiff_t>(r.end()),
+                  [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
+    if (r.end() + kMagicSize > size) {
+      return fail(e, r.end(), "truncated record" + at_byte(r.end()) + ": need " + std::to_string(kMagicSize) +
+                                  " bytes of trailing magic, " + std::to_string(size - r.end()) + " left");
+    }
+    return fail(e, r.end(), "expected trailing magic and end of file" + at_byte(r.end()));
+  }
+  if (footer.summary_start != first_summary) {
+    return fail(e, s.footer_offset, "Footer summary_start " + std::to_string(footer.summary_start) +
+                                        " != first summary record" + at_byte(first_summary));
+  }
+  if (footer.summary_offset_start != first_offset_record) {
+    return fail(e, s.footer_offset, "Footer summary_offset_start " + std::to_string(footer.summary_offset_start) +
+                                        " != first SummaryOffset record" + at_byte(first_offset_record));
+  }
+  // The CRC was checked above: this footer is the one at the end of the file, and its offsets
+  // were just found to be those of the first records, as the check assumed.
+  for (const Record& rec : records) {
+    switch (static_cast<Opcode>(rec.op)) {
+      case Opcode::kSchema: {
+        Schema schema;
+        if (!parse_schema(rec, schema, e)) return false;
+        s.schemas.emplace_back(std::move(schema), rec.offset);
+        break;
+      }
+      case Opcode::kChannel: {
+        ChannelInfo ch;
+        if (!parse_channel(rec, ch, e)) return false;
+        s.channels.emplace_back(std::move(ch), rec.offset);
+        break;
+      }
+      case Opcode::kChunkIndex: {
+        ChunkIndexRecord ci;
+        if (!parse_chunk_index(rec, ci, e)) return false;
+        s.chunk_indexes.push_back(std::move(ci));
+        break;
+      }
+      case Opcode::kStatistics:
+        if (s.stats.present) return fail(e, rec.offset, "second Statistics record" + at_byte(rec.offset));
+        if (!parse_statistics(rec, s.stats, e)) return false;
+        s.stats_offset = rec.offset;
+        break;
+      case Opcode::kAttachmentIndex:
+      case Opcode::kMetadataIndex:
+        break;  // not produced by our writer; allowed by the format
+      default:
+        if (rec.op < 0x80) {
+          return fail(e, rec.offset, std::string("unexpected ") + op_name(rec.op) + " record in the summary" +
+                                         at_byte(rec.offset));
+        }
+        break;  // application extension: skip
+    }
+  }
+  const uint64_t summary_end = first_offset_record ? first_offset_record : s.footer_offset;
+  for (const Record& so : offset_records) {
+    if (!check_summary_offset(f, so, start, summary_end, e)) return false;
+  }
+  return true;
+}
+
 // The in-order scan shared by read_log and read_log_streaming. Messages, schemas and channels are
 // committed to `out`/`dict` record by record (chunks atomically), so on failure they hold exactly
-// what came before the problem.
+// what came before the problem. After DataEnd, parse_summary() and the checks of the summary
+// against what the data section held.
 bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
   const size_t size = f.size();
   if (size < kMagicSize) {
@@ -454,7 +622,7 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
   }
 
   // Data section.
-  std::vector<DecodedChunk> chunks;  // without messages (those are in out.messages)
+  std::vector<ChunkInfo> chunks;
   std::vector<std::map<uint16_t, uint64_t>> chunk_mi_offsets;
   std::vector<uint64_t> chunk_mi_length;
   bool after_chunk = false;  // only MessageIndex records so far since the last chunk
@@ -466,7 +634,8 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
     if (offs.empty()) return true;  // no indexing is allowed
     for (uint16_t ch : last.channels_used) {
       if (offs.count(ch) == 0) {
-        return fail(e, at, "no MessageIndex for channel " + std::to_string(ch) + " after the chunk" + at_byte(last.offset));
+        return fail(e, at, "no MessageIndex for channel " + std::to_string(ch) + " after the chunk" +
+                               at_byte(last.info.offset));
       }
     }
     return true;
@@ -500,10 +669,9 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
       case Opcode::kChunk: {
         DecodedChunk c;
         if (!decode_chunk(r, dict, c, e)) return false;
-        for (auto& m : c.messages) out.messages.push_back(std::move(m));
-        c.messages.clear();
+        commit_chunk(c, out);
         last = std::move(c);
-        chunks.push_back(DecodedChunk{last.offset, last.length, last.start_time, last.end_time, last.records_size, {}, {}, {}});
+        chunks.push_back(last.info);
         chunk_mi_offsets.emplace_back();
         chunk_mi_length.push_back(0);
         after_chunk = true;
@@ -540,104 +708,26 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
     }
   }
 
-  // Summary and summary offset sections, up to the footer.
+  // Summary, checked against the data section: a copy of each schema and channel seen there, one
+  // ChunkIndex per chunk that matches it, statistics that count what was read.
   const uint64_t summary_start = r.end();
-  uint64_t first_summary = 0, first_offset_record = 0;
-  std::vector<ChunkIndexRecord> chunk_indexes;
-  std::vector<Record> offset_records;
+  Summary summary;
+  if (!parse_summary(f, summary_start, summary, e)) return false;
+  for (const auto& [s, offset] : summary.schemas) {
+    auto it = dict.schemas.find(s.id);
+    if (it == dict.schemas.end() || !(it->second == s)) {
+      return fail(e, offset, "summary Schema " + std::to_string(s.id) + at_byte(offset) + " is not in the data section");
+    }
+  }
   std::set<uint16_t> summary_channels;
-  Statistics stats;
-  uint64_t stats_offset = 0;
-  pos = summary_start;
-  Footer footer;
-  for (;;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), size, 0, r, e)) return false;
-    const Opcode op = static_cast<Opcode>(r.op);
-    if (op == Opcode::kFooter) {
-      if (!parse_footer(r, footer, e)) return false;
-      break;
+  for (const auto& [ch, offset] : summary.channels) {
+    auto it = dict.channels.find(ch.id);
+    if (it == dict.channels.end() || !(it->second == ch)) {
+      return fail(e, offset, "summary Channel " + std::to_string(ch.id) + at_byte(offset) + " is not in the data section");
     }
-    if (op == Opcode::kSummaryOffset) {
-      if (first_offset_record == 0) first_offset_record = r.offset;
-      offset_records.push_back(r);
-    } else {
-      if (first_offset_record != 0) {
-        return fail(e, r.offset, std::string(op_name(r.op)) + " record" + at_byte(r.offset) + " after the summary offsets");
-      }
-      if (first_summary == 0) first_summary = r.offset;
-    }
-    switch (op) {
-      case Opcode::kSchema: {
-        Schema s;
-        if (!parse_schema(r, s, e)) return false;
-        auto it = dict.schemas.find(s.id);
-        if (it == dict.schemas.end() || !(it->second == s)) {
-          return fail(e, r.offset, "summary Schema " + std::to_string(s.id) + at_byte(r.offset) + " is not in the data section");
-        }
-        break;
-      }
-      case Opcode::kChannel: {
-        ChannelInfo ch;
-        if (!parse_channel(r, ch, e)) return false;
-        auto it = dict.channels.find(ch.id);
-        if (it == dict.channels.end() || !(it->second == ch)) {
-          return fail(e, r.offset, "summary Channel " + std::to_string(ch.id) + at_byte(r.offset) + " is not in the data section");
-        }
-        summary_channels.insert(ch.id);
-        break;
-      }
-      case Opcode::kChunkIndex: {
-        ChunkIndexRecord ci;
-        if (!parse_chunk_index(r, ci, e)) return false;
-        chunk_indexes.push_back(std::move(ci));
-        break;
-      }
-      case Opcode::kStatistics:
-        if (stats.present) return fail(e, r.offset, "second Statistics record" + at_byte(r.offset));
-        if (!parse_statistics(r, stats, e)) return false;
-        stats_offset = r.offset;
-        break;
-      case Opcode::kSummaryOffset:
-      case Opcode::kAttachmentIndex:
-      case Opcode::kMetadataIndex:
-        break;
-      default:
-        if (r.op < 0x80) {
-          return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record in the summary" + at_byte(r.offset));
-        }
-        break;
-    }
-    pos = r.end();
+    summary_channels.insert(ch.id);
   }
-  const uint64_t footer_offset = r.offset;
-  if (r.end() + kMagicSize != size ||
-      !std::equal(kMagic, kMagic + kMagicSize, f.begin() + static_cast<std::ptrdiff_t>(r.end()),
-                  [](char a, uint8_t b) { return static_cast<uint8_t>(a) == b; })) {
-    if (r.end() + kMagicSize > size) {
-      return fail(e, r.end(), "truncated record" + at_byte(r.end()) + ": need " + std::to_string(kMagicSize) +
-                                  " bytes of trailing magic, " + std::to_string(size - r.end()) + " left");
-    }
-    return fail(e, r.end(), "expected trailing magic and end of file" + at_byte(r.end()));
-  }
-  if (footer.summary_start != first_summary) {
-    return fail(e, footer_offset, "Footer summary_start " + std::to_string(footer.summary_start) +
-                                      " != first summary record" + at_byte(first_summary));
-  }
-  if (footer.summary_offset_start != first_offset_record) {
-    return fail(e, footer_offset, "Footer summary_offset_start " + std::to_string(footer.summary_offset_start) +
-                                      " != first SummaryOffset record" + at_byte(first_offset_record));
-  }
-  if (footer.summary_crc != 0) {
-    const uint64_t from = first_summary ? first_summary : (first_offset_record ? first_offset_record : footer_offset);
-    const uint64_t to = footer_offset + kRecordPrefixSize + 16;
-    if (crc_of(f.data() + from, static_cast<size_t>(to - from)) != footer.summary_crc) {
-      return fail(e, footer_offset, "summary CRC mismatch (Footer" + at_byte(footer_offset) + ")");
-    }
-  }
-  const uint64_t summary_end = first_offset_record ? first_offset_record : footer_offset;
-  for (const auto& so : offset_records) {
-    if (!check_summary_offset(f, so, summary_start, summary_end, e)) return false;
-  }
+  const auto& chunk_indexes = summary.chunk_indexes;
   if (!chunk_indexes.empty()) {
     if (chunk_indexes.size() != chunks.size()) {
       return fail(e, chunk_indexes.front().offset, "summary has " + std::to_string(chunk_indexes.size()) +
@@ -650,15 +740,15 @@ bool scan(const Bytes& f, LogContents& out, Dictionary& dict, ReadError& e) {
       }
     }
   }
-  if (!chunk_indexes.empty() || !stats.channel_message_counts.empty()) {
+  if (!chunk_indexes.empty() || !summary.stats.channel_message_counts.empty()) {
     for (const auto& [id, ch] : dict.channels) {
       if (summary_channels.count(id) == 0) {
         return fail(e, summary_start, "summary lacks a copy of Channel " + std::to_string(id));
       }
     }
   }
-  if (!check_statistics(stats, out.messages, chunks.size(), e, stats_offset)) return false;
-  out.statistics = stats;
+  if (!check_statistics(summary.stats, out.messages, chunks.size(), e, summary.stats_offset)) return false;
+  out.statistics = summary.stats;
   out.complete = true;
   return true;
 }
@@ -704,6 +794,7 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
   }
   if (!magic_at(0)) return fail(e, 0, "bad magic at byte 0: not an MCAP version 0 file");
   if (!magic_at(size - kMagicSize)) return fail(e, size - kMagicSize, "bad trailing magic at byte " + std::to_string(size - kMagicSize));
+  // The footer is found from the end of the file; it says where the summary starts.
   const uint64_t footer_offset = size - kMagicSize - footer_size;
   Record r;
   if (!read_record(f.data(), static_cast<size_t>(footer_offset), size - kMagicSize, 0, r, e)) return false;
@@ -716,11 +807,8 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
       summary_end > footer_offset) {
     return fail(e, footer_offset, "Footer" + at_byte(footer_offset) + ": summary offsets out of range");
   }
-  if (footer.summary_crc != 0 &&
-      crc_of(f.data() + footer.summary_start, static_cast<size_t>(footer_offset + kRecordPrefixSize + 16 - footer.summary_start)) !=
-          footer.summary_crc) {
-    return fail(e, footer_offset, "summary CRC mismatch (Footer" + at_byte(footer_offset) + ")");
-  }
+  Summary summary;  // its walk ends at this footer: parse_summary() requires the magic and EOF after it
+  if (!parse_summary(f, footer.summary_start, summary, e)) return false;
   // Header, and DataEnd right before the summary (its CRC covers the data section).
   if (!read_record(f.data(), kMagicSize, static_cast<size_t>(footer.summary_start), 0, r, e)) return false;
   if (r.op != static_cast<uint8_t>(Opcode::kHeader)) return fail(e, kMagicSize, "expected Header record at byte 8");
@@ -735,54 +823,15 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
     c.u32(data_crc);
   }
 
+  // Schemas and channels come from the summary; chunks are read through their indexes.
   Dictionary dict;
-  std::vector<ChunkIndexRecord> chunk_indexes;
-  Statistics stats;
-  uint64_t stats_offset = footer.summary_start;
-  for (uint64_t pos = footer.summary_start; pos < summary_end;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), static_cast<size_t>(summary_end), 0, r, e)) return false;
-    switch (static_cast<Opcode>(r.op)) {
-      case Opcode::kSchema: {
-        Schema s;
-        if (!parse_schema(r, s, e) || !dict.add_schema(s, r.offset, e)) return false;
-        break;
-      }
-      case Opcode::kChannel: {
-        ChannelInfo ch;
-        if (!parse_channel(r, ch, e) || !dict.add_channel(ch, r.offset, e)) return false;
-        break;
-      }
-      case Opcode::kChunkIndex: {
-        ChunkIndexRecord ci;
-        if (!parse_chunk_index(r, ci, e)) return false;
-        chunk_indexes.push_back(std::move(ci));
-        break;
-      }
-      case Opcode::kStatistics:
-        if (stats.present) return fail(e, r.offset, "second Statistics record" + at_byte(r.offset));
-        if (!parse_statistics(r, stats, e)) return false;
-        stats_offset = r.offset;
-        break;
-      case Opcode::kAttachmentIndex:
-      case Opcode::kMetadataIndex:
-        break;
-      default:
-        if (r.op < 0x80) {
-          return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record in the summary" + at_byte(r.offset));
-        }
-        break;
-    }
-    pos = r.end();
+  for (const auto& [s, offset] : summary.schemas) {
+    if (!dict.add_schema(s, offset, e)) return false;
   }
-  for (uint64_t pos = footer.summary_offset_start; footer.summary_offset_start != 0 && pos < footer_offset;) {
-    if (!read_record(f.data(), static_cast<size_t>(pos), static_cast<size_t>(footer_offset), 0, r, e)) return false;
-    if (r.op != static_cast<uint8_t>(Opcode::kSummaryOffset)) {
-      return fail(e, r.offset, std::string("unexpected ") + op_name(r.op) + " record among the summary offsets" + at_byte(r.offset));
-    }
-    if (!check_summary_offset(f, r, footer.summary_start, summary_end, e)) return false;
-    pos = r.end();
+  for (const auto& [ch, offset] : summary.channels) {
+    if (!dict.add_channel(ch, offset, e)) return false;
   }
-
+  std::vector<ChunkIndexRecord>& chunk_indexes = summary.chunk_indexes;
   std::sort(chunk_indexes.begin(), chunk_indexes.end(),
             [](const ChunkIndexRecord& a, const ChunkIndexRecord& b) { return a.chunk_offset < b.chunk_offset; });
   uint64_t previous_end = kMagicSize;
@@ -803,8 +852,8 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
     }
     DecodedChunk c;
     if (!decode_chunk(r, dict, c, e)) return false;
-    if (!same_chunk(ci, c, ci.message_index_offsets, ci.message_index_length)) {
-      return fail(e, ci.offset, "ChunkIndex" + at_byte(ci.offset) + " does not match the chunk" + at_byte(c.offset));
+    if (!same_chunk(ci, c.info, ci.message_index_offsets, ci.message_index_length)) {
+      return fail(e, ci.offset, "ChunkIndex" + at_byte(ci.offset) + " does not match the chunk" + at_byte(c.info.offset));
     }
     const uint64_t mi_begin = ci.chunk_offset + ci.chunk_length;
     const uint64_t mi_end = mi_begin + ci.message_index_length;
@@ -828,13 +877,13 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
         }
       }
     }
-    for (auto& m : c.messages) out.messages.push_back(std::move(m));
+    commit_chunk(c, out);
   }
-  if (!check_statistics(stats, out.messages, chunk_indexes.size(), e, stats_offset)) return false;
+  if (!check_statistics(summary.stats, out.messages, chunk_indexes.size(), e, summary.stats_offset)) return false;
   if (data_crc != 0 && data_crc != crc_of(f.data(), static_cast<size_t>(data_end_offset))) {
     return fail(e, data_end_offset, "data section CRC mismatch" + at_byte(data_end_offset));
   }
-  out.statistics = stats;
+  out.statistics = summary.stats;
   finish(dict, out);
   out.complete = true;
   return true;
