@@ -15,7 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/clock.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/trace/tracer.hpp"
 
 namespace swiftlet {

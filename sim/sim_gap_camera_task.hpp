@@ -11,7 +11,7 @@
 #include "core/frame_pool.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/scene.hpp"
 

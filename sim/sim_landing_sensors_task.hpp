@@ -11,7 +11,7 @@
 #include "core/msg/range_sample.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/platform_path.hpp"
 #include "sim/rangefinder.hpp"
 #include "sim/render/camera_renderer.hpp"

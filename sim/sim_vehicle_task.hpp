@@ -10,7 +10,7 @@
 #include "core/recorder.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"

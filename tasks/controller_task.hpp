@@ -11,7 +11,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
 #include "tasks/rate_command_output.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/control/position_controller.hpp"
 
 namespace swiftlet::tasks {

@@ -9,7 +9,7 @@
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/msg/mission_status.hpp"
 #include "pipelines/estimation/ekf.hpp"
 

@@ -17,7 +17,7 @@
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/vehicle.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/gap_frame.hpp"
 #include "tasks/scorer_task.hpp"
 

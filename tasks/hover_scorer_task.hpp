@@ -14,7 +14,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
 #include "tasks/scorer_task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::tasks {
 

@@ -13,7 +13,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/platform_path.hpp"
 #include "sim/sim_landing_sensors_task.hpp"
 #include "tasks/scorer_task.hpp"

@@ -14,7 +14,7 @@
 #include "core/msg/target_detection.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/mission/mission.hpp"
 
 namespace swiftlet::tasks {

@@ -15,7 +15,7 @@
 #include "core/recorder.hpp"
 #include "core/task.hpp"
 #include "tasks/rate_command_output.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/control/pampc/pampc_rti.hpp"
 #include "pipelines/control/position_controller.hpp"
 

@@ -15,7 +15,7 @@
 #include "core/msg/mission_status.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "sim/landmark_visibility.hpp"
 #include "sim/pose_sensor.hpp"
 #include "tasks/mpc_task.hpp"

@@ -10,7 +10,7 @@
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "drivers/interfaces.hpp"
 #include "pipelines/control/rate_controller.hpp"
 

@@ -4,7 +4,7 @@
 #pragma once
 #include "core/recorder.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::tasks {
 

@@ -8,7 +8,7 @@
 #include "core/channel.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::tasks {
 

@@ -11,7 +11,7 @@
 #include "core/channel.hpp"
 #include "core/histogram.hpp"
 #include "core/runtime.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::tasks {
 

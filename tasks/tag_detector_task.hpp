@@ -19,7 +19,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "pipelines/perception/tag_pose.hpp"
 

@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/trace/event.hpp"
 #include "core/trace/tracer.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/trace/chrome_trace_writer.hpp"
 
 namespace swiftlet::trace {

@@ -11,7 +11,7 @@
 
 #include "core/clock.hpp"
 #include "core/runtime.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/trace/tracer.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "../unit/control/test_vehicle.hpp"

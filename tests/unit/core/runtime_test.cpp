@@ -17,7 +17,7 @@
 #include "core/channel.hpp"
 #include "core/clock.hpp"
 #include "core/msg/header.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet {
 namespace {

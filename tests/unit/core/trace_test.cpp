@@ -21,7 +21,7 @@
 #include "core/clock.hpp"
 #include "core/msg/header.hpp"
 #include "core/runtime.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "core/trace/chrome_trace_writer.hpp"
 #include "core/trace/trace_writer_task.hpp"
 #include "core/trace/tracer.hpp"

@@ -10,7 +10,7 @@
 #include <fstream>
 
 #include "core/msg/reference_sampling.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/mission/track_mission.hpp"
 
 namespace swiftlet::tasks {
