@@ -3,18 +3,20 @@
 
 #include <ctime>
 
+#include "core/msg/time.hpp"
+
 namespace swiftlet {
 
 int64_t monotonic_now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  return static_cast<int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
 int64_t thread_cpu_now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  return static_cast<int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
 }  // namespace swiftlet

@@ -6,10 +6,12 @@
 
 #include <Eigen/Geometry>
 
+#include "core/msg/time.hpp"
+
 namespace swiftlet::sim {
 
 PoseSensor::PoseSensor(const PoseSensorParams& params, uint64_t seed)
-    : params_(params), rng_(seed), latency_ns_(std::llround(params.latency_s * 1e9)) {
+    : params_(params), rng_(seed), latency_ns_(s_to_ns(params.latency_s)) {
   // Captures in flight at once: latency / period, plus margin for a late pop.
   const auto n = static_cast<size_t>(std::ceil(params.latency_s * params.rate_hz)) + 4;
   ring_.resize(n);
@@ -23,7 +25,7 @@ void PoseSensor::set_world(const LandmarkWorld& world, const msg::CameraDescript
 
 bool PoseSensor::track(const PlantState& s) {
   if (vio_.track_lost) return false;
-  const double dt = vio_.captures > 1 ? static_cast<double>(s.t_ns - last_capture_ns_) * 1e-9 : 0.0;
+  const double dt = vio_.captures > 1 ? ns_to_s(s.t_ns - last_capture_ns_) : 0.0;
   last_capture_ns_ = s.t_ns;
   if (vio_.captures == 1) last_seen_ns_ = s.t_ns;  // tracking starts with the first capture
   if (any_landmark_in_view(camera_, s.p_WB, s.q_WB, params_.landmark_min_depth_m, world_)) {
@@ -49,7 +51,7 @@ bool PoseSensor::track(const PlantState& s) {
   drift_v_W_ += params_.drift_rw_mps_per_sqrt_s * std::sqrt(dt) * Eigen::Vector3d(nx, ny, nz);
   vio_.drift_W += drift_v_W_ * dt;
   vio_.max_drift_m = std::max(vio_.max_drift_m, vio_.drift_W.norm());
-  if (static_cast<double>(s.t_ns - last_seen_ns_) * 1e-9 >= params_.lost_after_s) {
+  if (ns_to_s(s.t_ns - last_seen_ns_) >= params_.lost_after_s) {
     vio_.track_lost = true;
     vio_.lost_at_ns = s.t_ns;
     return false;

@@ -33,10 +33,12 @@ bool operator==(const T& a, const T& b) {
 #include <Simbody.h>
 #endif
 
+#include "core/msg/gravity.hpp"
+#include "core/msg/time.hpp"
+
 namespace swiftlet::sim {
 namespace {
 
-constexpr double kGravity_mps2 = 9.81;
 constexpr double kPi = 3.14159265358979323846;
 // Arm i's pivot signs and the direction of its theta = 0 in B, so that the pin angle is theta_i
 // and the arm's x axis reproduces the rotor positions of E.12 (see core/msg/vehicle.hpp).
@@ -166,7 +168,7 @@ QuadrotorPlant::Impl::Impl(const msg::VehicleDescription& v, const PlantParams& 
     throw std::invalid_argument("QuadrotorPlant: central body and arms need positive mass");
   }
   if (!(p.step_s > 0.0)) throw std::invalid_argument("QuadrotorPlant: step_s must be > 0");
-  step_ns = std::llround(p.step_s * 1e9);
+  step_ns = s_to_ns(p.step_s);
   motor_beta = 1.0 - std::exp(-p.step_s / v.alpha_s);
   build();
   init_state();

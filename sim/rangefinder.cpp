@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "core/msg/time.hpp"
+
 namespace swiftlet::sim {
 
 double ray_to_pad_or_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const PlatformState* pad,
@@ -22,7 +24,7 @@ double ray_to_pad_or_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
 bool Rangefinder::sample(int64_t t_ns, const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
                          const PlatformState* pad, double pad_size_m, msg::RangeSample& out) {
   if (t_ns < next_ns_) return false;
-  next_ns_ = t_ns + static_cast<int64_t>(1e9 / params_.rate_hz);
+  next_ns_ = t_ns + s_to_ns(1.0 / params_.rate_hz);
   const Eigen::Vector3d o = p_WB + q_WB * params_.p_BR_m;
   const Eigen::Vector3d down = q_WB * Eigen::Vector3d(0.0, 0.0, -1.0);
   const double t = ray_to_pad_or_ground(o, down, pad, pad_size_m, 0.0);

@@ -41,7 +41,7 @@ class SimLandingSensorsTask final : public Task {
     double after_s = 0.0;
   };
   SimLandingSensorsTask(World world, Channels ch, double camera_rate_hz, Blackout blackout)
-      : world_(world), ch_(ch), camera_period_ns_(static_cast<int64_t>(1e9 / camera_rate_hz)), blackout_(blackout) {}
+      : world_(world), ch_(ch), camera_period_ns_(s_to_ns(1.0 / camera_rate_hz)), blackout_(blackout) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   uint64_t frames_rendered() const { return frames_; }

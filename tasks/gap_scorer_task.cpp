@@ -113,7 +113,7 @@ nlohmann::ordered_json GapScorerTask::metrics() const {
 nlohmann::ordered_json GapScorerTask::detection_rate() const {
   if (camera_rate_hz_ <= 0.0 || approach_from_ns_ < 0) return nullptr;
   const int64_t to = approach_to_ns_ >= 0 ? approach_to_ns_ : approach_from_ns_;
-  const double frames = static_cast<double>(to - approach_from_ns_) * 1e-9 * camera_rate_hz_;
+  const double frames = ns_to_s(to - approach_from_ns_) * camera_rate_hz_;
   return frames >= 1.0 ? nlohmann::ordered_json(std::min(1.0, static_cast<double>(approach_detections_) / frames))
                        : nlohmann::ordered_json(nullptr);
 }

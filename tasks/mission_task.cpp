@@ -16,7 +16,7 @@ void MissionTask::step(const Tick& tick) {
     while (sensors_.range->pop(r)) mission_.on_range(r);
   }
   const mission::Mission::Output o = mission_.step(estimate_, tick.now_ns);
-  if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
+  if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", ns_to_s(tick.now_ns), msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
   ref.header.seq = seq_;
   msg::MissionStatus status;

@@ -16,7 +16,7 @@ void RateLoopTask::step(const Tick& tick) {
   if (in_.command.pop_latest(command_)) trace_stage(stage_motor_, command_.header.trace_id);
   in_.estimate.pop_latest(estimate_);
   const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
-  const double dt_s = tick.dt_ns > 0 ? static_cast<double>(tick.dt_ns) * 1e-9 : 1e-3;
+  const double dt_s = tick.dt_ns > 0 ? ns_to_s(tick.dt_ns) : 1e-3;
   msg::MotorCommand out = controller_.step(command_, omega_B, dt_s);
   out.header.stamp_ns = tick.now_ns;
   out.header.seq = seq_++;

@@ -18,6 +18,7 @@
 
 #include "core/mcap/mcap_reader.hpp"
 #include "core/msg/reference_sampling.hpp"
+#include "core/msg/time.hpp"
 #include "core/msg_codec.hpp"
 #include "tasks/commands.hpp"
 
@@ -71,7 +72,7 @@ bool export_trajectory(const Timeline& tl, const std::string& path) {
     ie = advance(tl.estimate, ie, t, stamp);
     ir = advance(tl.reference, ir, t, [](const msg::ReferenceSegment& r) { return r.t0_ns; });
     is = advance(tl.status, is, t, stamp);
-    out << static_cast<double>(t) * 1e-9 << ',' << x.p_WB.x() << ',' << x.p_WB.y() << ',' << x.p_WB.z() << ',';
+    out << ns_to_s(t) << ',' << x.p_WB.x() << ',' << x.p_WB.y() << ',' << x.p_WB.z() << ',';
     if (ie >= 0 && tl.estimate[static_cast<size_t>(ie)].valid) {
       const auto& p = tl.estimate[static_cast<size_t>(ie)].p_WB;
       out << p.x() << ',' << p.y() << ',' << p.z() << ',';

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "core/msg/gravity.hpp"
 #include "core/param_loader.hpp"
 #include "tasks/trajectory_file.hpp"
 
@@ -51,7 +52,7 @@ void check_sim_config(const SimConfig& cfg, const ParamOrigins& origins, std::ve
 
 void check_vehicle(const msg::VehicleDescription& v, const ParamOrigins& origins, std::vector<std::string>& errors) {
   if (v.f_max_N <= v.f_min_N) errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': must exceed f_min_N");
-  if (4.0 * v.f_max_N <= v.total_mass_kg() * 9.81) {
+  if (4.0 * v.f_max_N <= v.total_mass_kg() * kGravity_mps2) {
     errors.push_back(origins.where("f_max_N") + ": key 'f_max_N': four rotors cannot lift the vehicle's " +
                      std::to_string(v.total_mass_kg()) + " kg");
   }

@@ -5,12 +5,13 @@
 #include <algorithm>
 
 #include "core/msg/reference.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::msg {
 
 inline ReferenceState sample(const ReferenceSegment& seg, int64_t t_ns) {
   const double T = seg.duration_s;
-  const double t_raw = static_cast<double>(t_ns - seg.t0_ns) * 1e-9;
+  const double t_raw = ns_to_s(t_ns - seg.t0_ns);
   const bool past_end = t_raw > T;
   const double t = std::clamp(t_raw, 0.0, T);
   ReferenceState r;

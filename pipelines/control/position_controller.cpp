@@ -6,10 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::control {
-namespace {
-constexpr double kGravity = 9.81;
-}  // namespace
 
 msg::RateThrustCommand position_control(const msg::StateEstimate& x,
                                         const msg::ReferenceState& ref,
@@ -21,7 +20,7 @@ msg::RateThrustCommand position_control(const msg::StateEstimate& x,
   // a_des = a_ref + K_p (p_ref - p) + K_v (v_ref - v) - g, g = (0, 0, -9.81).
   Eigen::Vector3d a_des = ref.a_W + p.k_p.cwiseProduct(ref.p_W - x.p_WB) +
                           p.k_v.cwiseProduct(ref.v_W - x.v_WB) +
-                          Eigen::Vector3d(0.0, 0.0, kGravity);
+                          Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   const Eigen::Matrix3d R_WB = x.q_WB.normalized().toRotationMatrix();
   if (p.drag_feedforward) a_des += R_WB * p.drag_per_mass_B.cwiseProduct(R_WB.transpose() * ref.v_W);
   // Tilt limit: keep the vertical demand (never below c_min: the thrust must point up), shrink

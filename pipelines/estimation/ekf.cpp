@@ -11,6 +11,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "core/msg/gravity.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/estimation/so3.hpp"
 
 namespace swiftlet::estimation {
@@ -21,8 +23,6 @@ constexpr int kV = 3;
 constexpr int kTh = 6;
 constexpr int kBa = 9;
 constexpr int kBg = 12;
-
-const Eigen::Vector3d kGravity_W(0.0, 0.0, -9.81);
 
 bool finite(const msg::PoseMeasurement& z) {
   return z.p_WB.allFinite() && z.q_WB.coeffs().allFinite() && std::isfinite(z.sigma_p_m) &&
@@ -110,7 +110,7 @@ void Ekf::propagate(const msg::ImuSample& imu) {
 // Nominal kinematics (Sola §5.4.1) integrated with the trapezoid rule between the samples at
 // the two ends of the interval; error-state transition F (§5.4.3) to first order in dt.
 void Ekf::step(const Entry& prev, Entry& cur) const {
-  const double dt = 1e-9 * static_cast<double>(cur.stamp_ns - prev.stamp_ns);
+  const double dt = ns_to_s(cur.stamp_ns - prev.stamp_ns);
   if (dt > kMaxImuDt_s) {
     cur.x = prev.x;
     cur.P = prev.P;
@@ -125,8 +125,8 @@ void Ekf::step(const Entry& prev, Entry& cur) const {
   Nominal& y = cur.x;
   y.q_WB = (x.q_WB * dq).normalized();
   const Eigen::Matrix3d R1 = y.q_WB.toRotationMatrix();
-  const Eigen::Vector3d a0_W = R0 * (f0 - x.b_a) + kGravity_W;
-  const Eigen::Vector3d a1_W = R1 * (cur.f_B - x.b_a) + kGravity_W;
+  const Eigen::Vector3d a0_W = R0 * (f0 - x.b_a) + gravity_W();
+  const Eigen::Vector3d a1_W = R1 * (cur.f_B - x.b_a) + gravity_W();
   const Eigen::Vector3d a_W = 0.5 * (a0_W + a1_W);
   y.p_WB = x.p_WB + x.v_WB * dt + 0.5 * dt * dt * a_W;
   y.v_WB = x.v_WB + a_W * dt;
@@ -198,7 +198,7 @@ UpdateStatus Ekf::update_pose(const msg::PoseMeasurement& z) {
     ++counters_.future;
     return UpdateStatus::FromFuture;
   }
-  const auto max_delay_ns = static_cast<int64_t>(params_.max_delay_s * 1e9);
+  const auto max_delay_ns = s_to_ns(params_.max_delay_s);
   const int i = find_at_or_before(t_ns);
   // Re-propagation does not replay updates, so a rollback behind the last applied update
   // would silently drop it: such out-of-order measurements count as too old.

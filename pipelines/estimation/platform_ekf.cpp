@@ -6,11 +6,9 @@
 
 #include <Eigen/LU>
 
-namespace swiftlet::estimation {
+#include "core/msg/time.hpp"
 
-namespace {
-constexpr double kNsToS = 1e-9;
-}
+namespace swiftlet::estimation {
 
 // Exact integration of constant v_t and omega over dt (an arc, or a line when omega -> 0), so
 // predictions seconds ahead for the planner stay on the circle; Jacobian analytic.
@@ -107,7 +105,7 @@ void PlatformEkf::combine() {
 
 PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns) {
   if (!initialized_) {
-    const double since_first = static_cast<double>(t_ns - first_t_ns_) * kNsToS;
+    const double since_first = ns_to_s(t_ns - first_t_ns_);
     if (!have_first_ || since_first > params_.max_init_gap_s || since_first < 0.0) {
       have_first_ = true;
       first_z_ = z_W;
@@ -143,7 +141,7 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
     return Update::Initialized;
   }
   if (t_ns < t_ns_) return Update::Stale;
-  const double dt_s = static_cast<double>(t_ns - t_ns_) * kNsToS;
+  const double dt_s = ns_to_s(t_ns - t_ns_);
   mix(dt_s);
   t_ns_ = t_ns;
   const double R = params_.sigma_z_m * params_.sigma_z_m;
@@ -196,7 +194,7 @@ PlatformEkf::Update PlatformEkf::update(const Eigen::Vector3d& z_W, int64_t t_ns
 }
 
 PlatformPrediction PlatformEkf::predict(int64_t t_ns) const {
-  const double dt = t_ns > t_ns_ ? static_cast<double>(t_ns - t_ns_) * kNsToS : 0.0;
+  const double dt = t_ns > t_ns_ ? ns_to_s(t_ns - t_ns_) : 0.0;
   const State y = propagate(x_, dt);
   PlatformPrediction out;
   out.p_W = y.head<3>();

@@ -5,15 +5,10 @@
 #include <numbers>
 
 #include "core/msg/reference_sampling.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
-
-namespace {
-
-double seconds(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-
-}  // namespace
 
 GapMission::GapMission(const GapMissionParams& params, const msg::GapDescription& gap)
     : params_(params), planner_(std::make_unique<planning::GapApproachPlanner>(params.approach)) {
@@ -38,7 +33,7 @@ msg::ReferenceSegment GapMission::approach_segment(int64_t t0_ns) const {
 
 GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
   changed_ = false;
-  const double t_phase = seconds(t_ns - phase_t0_ns_);
+  const double t_phase = ns_to_s(t_ns - phase_t0_ns_);
   switch (phase_) {
     case Phase::Idle: {
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
@@ -87,13 +82,13 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
     case Phase::StartSettle:
       if (t_phase >= params_.start_settle_s) {
         approach_t0_ns_ = t_ns;
-        approach_end_ns_ = t_ns + static_cast<int64_t>(planner_->current().prim.duration_s() * 1e9);
+        approach_end_ns_ = t_ns + s_to_ns(planner_->current().prim.duration_s());
         ref_ = approach_segment(t_ns);
         enter(Phase::Approach, msg::MissionMode::GapApproach, t_ns);
       }
       break;
     case Phase::Approach: {
-      const double t_remaining = seconds(approach_end_ns_ - t_ns);
+      const double t_remaining = ns_to_s(approach_end_ns_ - t_ns);
       if (t_remaining <= 0.0) {
         // Hand over to the ballistic traverse from its planned initial state (A.5).
         traverse_yaw_ = unwrap_near(yaw_, ref_.yaw1_rad);
@@ -116,7 +111,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
       if (rr.replanned) {
         ++replans_;
         yaw_ = r.yaw_rad;
-        approach_end_ns_ = t_ns + static_cast<int64_t>(rr.duration_s * 1e9);
+        approach_end_ns_ = t_ns + s_to_ns(rr.duration_s);
         ref_ = approach_segment(t_ns);
       } else {
         ++replans_kept_;
@@ -150,7 +145,7 @@ GapMission::Output GapMission::step(const msg::StateEstimate& x, int64_t t_ns) {
   out.reference = ref_;
   out.mode = mode_;
   out.mode_changed = changed_;
-  out.done = (phase_ == Phase::FinalHover && seconds(t_ns - phase_t0_ns_) >= params_.final_hover_s) ||
+  out.done = (phase_ == Phase::FinalHover && ns_to_s(t_ns - phase_t0_ns_) >= params_.final_hover_s) ||
              phase_ == Phase::Failed;
   return out;
 }

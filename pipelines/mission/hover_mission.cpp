@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "core/msg/time.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -43,7 +44,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       break;
     }
     case msg::MissionMode::Land: {
-      const int64_t descent_t0 = clock_.entered_ns() + static_cast<int64_t>(params_.land_time_s * 1e9);
+      const int64_t descent_t0 = clock_.entered_ns() + s_to_ns(params_.land_time_s);
       if (t_ns >= descent_t0 && !descending_) {
         descending_ = true;
         // Constant-speed descent, long enough to reach well below the ground: contact ends it.
@@ -57,7 +58,7 @@ HoverMission::Output HoverMission::step(const msg::StateEstimate& x, int64_t t_n
       const bool still = std::abs(x.v_WB.z()) < 0.5 * params_.touchdown_speed_mps;
       if (t_ns >= descent_t0 && low && still) {
         if (touchdown_since_ns_ < 0) touchdown_since_ns_ = t_ns;
-        if (static_cast<double>(t_ns - touchdown_since_ns_) * 1e-9 >= params_.touchdown_hold_s) {
+        if (ns_to_s(t_ns - touchdown_since_ns_) >= params_.touchdown_hold_s) {
           ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
           clock_.enter(msg::MissionMode::Landed, t_ns);
         }

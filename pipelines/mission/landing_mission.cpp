@@ -50,7 +50,7 @@ size_t LandingMission::nearest_waypoint(const Eigen::Vector3d& p) const {
 void LandingMission::fly_to(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int64_t t_ns) {
   const double T = std::max(1.5, (to - from).norm() / params_.explore_speed_mps);
   ref_ = min_jerk_segment(from, to, T, yaw_, t_ns);
-  segment_end_ns_ = t_ns + static_cast<int64_t>(T * 1e9);
+  segment_end_ns_ = t_ns + s_to_ns(T);
 }
 
 void LandingMission::next_waypoint(const Eigen::Vector3d& from, int64_t t_ns) {
@@ -90,7 +90,7 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
   from.v = r.v_W;
   from.a = r.a_W;
   const auto target = [&](double tau) {
-    const estimation::PlatformPrediction p = ekf_.predict(t_ns + static_cast<int64_t>(tau * 1e9));
+    const estimation::PlatformPrediction p = ekf_.predict(t_ns + s_to_ns(tau));
     planning::TargetState s;
     s.p = p.p_W + Eigen::Vector3d(0.0, 0.0, h);
     s.v = p.v_W;
@@ -110,7 +110,7 @@ void LandingMission::track(const msg::StateEstimate& x, int64_t t_ns) {
                        ekf_.maneuver_probability() <= params_.land_max_maneuver_prob;
   if (above && matched) {
     if (matched_since_ns_ < 0) matched_since_ns_ = t_ns;
-    if (static_cast<double>(t_ns - matched_since_ns_) * 1e-9 >= params_.land_hold_s) {
+    if (ns_to_s(t_ns - matched_since_ns_) >= params_.land_hold_s) {
       descent_z0_ = std::max(x.p_WB.z() - now.p_W.z(), 0.0);
       clock_.enter(msg::MissionMode::Land, t_ns);
     }
@@ -183,7 +183,7 @@ LandingMission::Output LandingMission::step(const msg::StateEstimate& x, int64_t
         if (ekf_.initialized()) {
           const Eigen::Vector3d now = ekf_.predict(t_ns).p_W;
           const double lead_s = (now - here).head<2>().norm() / params_.explore_speed_mps;
-          const Eigen::Vector3d there = ekf_.predict(t_ns + static_cast<int64_t>(lead_s * 1e9)).p_W;
+          const Eigen::Vector3d there = ekf_.predict(t_ns + s_to_ns(lead_s)).p_W;
           search = Eigen::Vector3d(there.x(), there.y(), explore_z_W_);
         }
         ekf_.reset();

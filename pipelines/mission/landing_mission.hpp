@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "core/msg/time.hpp"
 #include "pipelines/estimation/platform_ekf.hpp"
 #include "pipelines/mission/mission.hpp"
 #include "pipelines/mission/mode_clock.hpp"
@@ -121,7 +122,7 @@ class LandingMission final : public Mission {
   void track(const msg::StateEstimate& x, int64_t t_ns);
   double approach(const msg::StateEstimate& x, const estimation::PlatformPrediction& now, int64_t t_ns) const;
   // Time since the last accepted detection, s.
-  double unseen_s(int64_t t_ns) const { return static_cast<double>(t_ns - last_detection_ns_) * 1e-9; }
+  double unseen_s(int64_t t_ns) const { return ns_to_s(t_ns - last_detection_ns_); }
   void descend(const estimation::PlatformPrediction& p, int64_t t_ns);
 
   LandingMissionParams params_;

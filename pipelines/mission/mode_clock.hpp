@@ -7,6 +7,7 @@
 
 #include "core/msg/mission_status.hpp"
 #include "core/msg/state_estimate.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/mission/mission.hpp"
 
 namespace swiftlet::mission {
@@ -20,7 +21,7 @@ class IdleGate {
       return false;
     }
     if (first_valid_ns_ < 0) first_valid_ns_ = t_ns;
-    return static_cast<double>(t_ns - first_valid_ns_) * 1e-9 >= idle_s;
+    return ns_to_s(t_ns - first_valid_ns_) >= idle_s;
   }
 
  private:
@@ -38,7 +39,7 @@ class ModeClock {
   msg::MissionMode mode() const { return mode_; }
   bool changed() const { return changed_; }
   int64_t entered_ns() const { return entered_ns_; }
-  double in_mode_s(int64_t t_ns) const { return static_cast<double>(t_ns - entered_ns_) * 1e-9; }
+  double in_mode_s(int64_t t_ns) const { return ns_to_s(t_ns - entered_ns_); }
   // A step's output: the reference to follow now, the mode and whether it changed.
   Mission::Output output(const msg::ReferenceSegment& reference, bool done) const {
     Mission::Output out;

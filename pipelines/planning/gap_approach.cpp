@@ -5,13 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/planning/gap_camera_yaw.hpp"
 
 namespace swiftlet::planning {
 
 namespace {
-const Eigen::Vector3d kGravity_W(0.0, 0.0, -9.81);
-
 double grid(double centre, double half, int n, int i) {
   return n <= 1 ? centre : centre - half + 2.0 * half * static_cast<double>(i) / static_cast<double>(n - 1);
 }
@@ -74,7 +73,7 @@ double GapApproachPlanner::cost_of(const MinJerkPrimitive& prim, const Eigen::Ve
   const AxisState3& s0 = prim.start();
   const Eigen::Vector3d c5 = prim.alpha() / 120.0, c4 = prim.beta() / 24.0, c3 = prim.gamma() / 6.0;
   const Eigen::Vector3d f3 = prim.alpha() / 6.0, f2 = prim.beta() / 2.0, f1 = prim.gamma();
-  const Eigen::Vector3d f0 = s0.a - kGravity_W, q0 = p_G - s0.p;
+  const Eigen::Vector3d f0 = s0.a - gravity_W(), q0 = p_G - s0.p;
   double sum_sq = 0.0;
   for (int j = 0; j < n; ++j) {
     const double t = dt * static_cast<double>(j);
@@ -183,7 +182,7 @@ void GapApproachPlanner::fill_yaw(ApproachPlan& plan) const {
   double prev = 0.0;
   for (int j = 0; j < n; ++j) {
     plan.t_s[static_cast<size_t>(j)] = dt * static_cast<double>(j);
-    const Eigen::Vector3d f = plan.prim.acceleration(plan.t_s[static_cast<size_t>(j)]) - kGravity_W;
+    const Eigen::Vector3d f = plan.prim.acceleration(plan.t_s[static_cast<size_t>(j)]) - gravity_W();
     const Eigen::Vector3d d = p_gap_W_ - plan.prim.position(plan.t_s[static_cast<size_t>(j)]);
     prev = f.norm() > 1e-9 ? camera_yaw(d, f.normalized(), r3_B_, prev) : prev;
     plan.yaw_rad[static_cast<size_t>(j)] = prev;
@@ -192,7 +191,7 @@ void GapApproachPlanner::fill_yaw(ApproachPlan& plan) const {
 
 double GapApproachPlanner::yaw_at(double t_s) const {
   const double t = std::clamp(t_s, 0.0, plan_.prim.duration_s());
-  const Eigen::Vector3d f = plan_.prim.acceleration(t) - kGravity_W;
+  const Eigen::Vector3d f = plan_.prim.acceleration(t) - gravity_W();
   if (f.norm() <= 1e-9) return plan_.n_samples > 0 ? plan_.yaw_rad[static_cast<size_t>(plan_.n_samples - 1)] : 0.0;
   return camera_yaw(p_gap_W_ - plan_.prim.position(t), f.normalized(), r3_B_, 0.0);
 }

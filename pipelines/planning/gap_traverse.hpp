@@ -7,6 +7,8 @@
 #pragma once
 #include <Eigen/Core>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::planning {
 
 // Gap frame G (R_G = R_WG, columns in W): x_G along the long side, y_G along the short side,
@@ -68,6 +70,6 @@ bool traverse_initial_conditions(const GapPose& gap, double d, double t_c, Trave
 // A.6 solved with SLSQP over (d, t_c) (equivalent to (d, l) through A.4, and well defined when
 // g_Π,1 = 0, where A.4 degenerates). ok = false if the SQP fails or the result violates a constraint.
 TraverseTrajectory plan_traverse(const GapPose& gap, const TraverseParams& params,
-                                 const Eigen::Vector3d& g_W = Eigen::Vector3d(0.0, 0.0, -9.81));
+                                 const Eigen::Vector3d& g_W = gravity_W());
 
 }  // namespace swiftlet::planning

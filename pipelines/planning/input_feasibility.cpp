@@ -7,10 +7,11 @@
 #include <array>
 #include <cmath>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::planning {
 namespace {
 
-constexpr double kGravityZ_mps2 = -9.81;
 constexpr int kDeg = 6;  // degree of f²(s) and of the padded ‖j(s)‖²
 using Bern = std::array<double, kDeg + 1>;
 
@@ -270,7 +271,7 @@ Feasibility check_inputs(const MinJerkPrimitive& prim, const InputLimits& limits
   pb.min_width = limits.min_section_s / T;
   const double T2 = T * T, T3 = T2 * T;
   for (int i = 0; i < 3; ++i) {
-    pb.q[i][0] = s0.a[i] - (i == 2 ? kGravityZ_mps2 : 0.0);
+    pb.q[i][0] = s0.a[i] - (i == 2 ? -kGravity_mps2 : 0.0);
     pb.q[i][1] = ga[i] * T;
     pb.q[i][2] = be[i] * T2 * 0.5;
     pb.q[i][3] = al[i] * T3 * (1.0 / 6.0);

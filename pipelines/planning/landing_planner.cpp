@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::planning {
 
 double LandingPlanner::duration(int k, double urgency) const {
@@ -15,11 +17,10 @@ double LandingPlanner::duration(int k, double urgency) const {
 
 double max_tilt(const MinJerkPrimitive& prim) {
   constexpr int kIntervals = 64;
-  constexpr double kG = 9.81;
   double worst = 0.0;
   for (int i = 0; i <= kIntervals; ++i) {
     const Eigen::Vector3d a = prim.acceleration(prim.duration_s() * i / kIntervals);
-    worst = std::max(worst, std::atan2(a.head<2>().norm(), a.z() + kG));
+    worst = std::max(worst, std::atan2(a.head<2>().norm(), a.z() + kGravity_mps2));
   }
   return worst;
 }

@@ -2,6 +2,7 @@
 // Control benchmarks (DESIGN §6): Riccati cold/warm (E.10) and one 1 kHz rate-loop tick.
 #include <benchmark/benchmark.h>
 
+#include "core/msg/gravity.hpp"
 #include "core/msg/vehicle.hpp"
 #include "pipelines/control/care_solver.hpp"
 #include "pipelines/control/morphology_model.hpp"
@@ -72,7 +73,7 @@ void BM_RateLoopTick(benchmark::State& state) {
   }
   swiftlet::msg::RateThrustCommand cmd;
   cmd.armed = true;
-  cmd.c_mps2 = 9.81;
+  cmd.c_mps2 = swiftlet::kGravity_mps2;
   cmd.omega_B_des = Eigen::Vector3d(0.5, -0.3, 0.2);
   Eigen::Vector3d omega_B(0.1, 0.05, -0.02);
   for (auto _ : state) {

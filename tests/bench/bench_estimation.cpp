@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/estimation/ekf.hpp"
 
 namespace swiftlet::estimation {
@@ -18,7 +19,7 @@ msg::ImuSample imu_at(int64_t stamp_ns) {
   // Hovering still: the state stays bounded however many iterations run, and a pose taken from
   // the newest estimate is also consistent with the state 20 ms ago (the cost does not depend
   // on the values).
-  imu.f_B = Eigen::Vector3d(0.0, 0.0, 9.81);
+  imu.f_B = Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   imu.omega_B = Eigen::Vector3d::Zero();
   return imu;
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/pampc/pampc_model.hpp"
 
 namespace {
@@ -26,7 +27,7 @@ struct BenchStage {
     u << 10.5, 0.3, -0.2, 0.1;
     ref.x_ref = x;
     ref.x_ref(0) += 1.0;
-    ref.u_ref << 9.81, 0.0, 0.0, 0.0;
+    ref.u_ref << swiftlet::kGravity_mps2, 0.0, 0.0, 0.0;
   }
 };
 

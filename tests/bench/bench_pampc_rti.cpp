@@ -5,6 +5,7 @@
 // thrust, so the feedback has an error to correct) advances 10 ms.
 #include <benchmark/benchmark.h>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/pampc/pampc_rti.hpp"
 
 namespace {
@@ -28,14 +29,14 @@ void setup(PampcRti& mpc, StateVec& x) {
   mpc.reset(x);
   StageReference target;
   target.x_ref = hover_at({1.0, 1.0, 1.0});
-  target.u_ref(0) = 9.81;
+  target.u_ref(0) = swiftlet::kGravity_mps2;
   for (int k = 0; k <= kHorizon; ++k) mpc.set_reference(k, target);
   mpc.prepare(x);
 }
 
 // Advances the plant one tick and restarts the manoeuvre once it has arrived.
 void advance(PampcRti& mpc, StateVec& x, const PampcRti::Result& r) {
-  InputVec u = r.ok ? r.u0 : InputVec(9.81, 0.0, 0.0, 0.0);
+  InputVec u = r.ok ? r.u0 : InputVec(swiftlet::kGravity_mps2, 0.0, 0.0, 0.0);
   u(0) *= 0.97;
   x = mpc.predict(x, u, kTick);
   x.segment<4>(3).normalize();

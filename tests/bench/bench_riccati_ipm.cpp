@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/pampc/riccati_ipm.hpp"
 
 namespace {
@@ -19,7 +20,7 @@ using swiftlet::control::pampc::QpInfo;
 // States (p_WB, q_WB (w,x,y,z), v_WB), inputs (c, omega_B), linearized about hover with
 // forward-Euler dt = 50 ms: p' = v, q_xyz' = omega/2, v' = c z_B + g with tilt coupling 2 c q.
 PampcQp hover_step_qp() {
-  constexpr double kDt = 0.05, kG = 9.81;
+  constexpr double kDt = 0.05, kG = swiftlet::kGravity_mps2;
   PampcQp qp;
   PampcQp::MatXX A = PampcQp::MatXX::Identity();
   A.block<3, 3>(0, 7) = kDt * Eigen::Matrix3d::Identity();

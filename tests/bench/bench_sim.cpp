@@ -3,6 +3,7 @@
 // body drag, gravity) and the ground contact checked (target <= 50 us, DESIGN §6).
 #include <benchmark/benchmark.h>
 
+#include "core/msg/gravity.hpp"
 #include "sim/quadrotor_plant.hpp"
 
 namespace {
@@ -14,7 +15,7 @@ void BM_SimStep(benchmark::State& state) {
   swiftlet::sim::QuadrotorPlant plant(v, p);
   swiftlet::msg::MotorCommand cmd;
   cmd.armed = true;
-  const double f = v.total_mass_kg() * 9.81 / 4.0;
+  const double f = v.total_mass_kg() * swiftlet::kGravity_mps2 / 4.0;
   cmd.f_des_N = {f, f, f, f};
   plant.set_motor_command(cmd);
   for (auto _ : state) {

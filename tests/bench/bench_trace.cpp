@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/clock.hpp"
+#include "core/msg/gravity.hpp"
 #include "core/runtime.hpp"
 #include "core/msg/time.hpp"
 #include "core/trace/tracer.hpp"
@@ -70,12 +71,12 @@ class RateStepTask final : public Task {
  public:
   explicit RateStepTask(control::RateController& rc) : rc_(rc) {
     cmd_.armed = true;
-    cmd_.c_mps2 = 9.81;
+    cmd_.c_mps2 = kGravity_mps2;
     cmd_.omega_B_des = Eigen::Vector3d(0.5, -0.3, 0.2);
   }
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override {
-    const double dt_s = tick.dt_ns > 0 ? static_cast<double>(tick.dt_ns) * 1e-9 : 1e-3;
+    const double dt_s = tick.dt_ns > 0 ? ns_to_s(tick.dt_ns) : 1e-3;
     out_ = rc_.step(cmd_, omega_B_, dt_s);
     omega_B_.x() += 1e-9;  // keep the input changing
     trace_stage(kMotorCommand, ++trace_id_);

@@ -18,13 +18,14 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "pampc_nlp.hpp"
 #include "pipelines/control/pampc/pampc_reference.hpp"
 
 namespace swiftlet::control::pampc::reference {
 namespace {
 
-constexpr double kG = 9.81;
+constexpr double kG = kGravity_mps2;
 constexpr double kIpoptTol = 1e-10;
 constexpr double kAgreementTol = 1e-3;  // relative, state and input trajectories (issue 04)
 constexpr double kRtiUpdateTol = 1e-10;

@@ -7,6 +7,8 @@
 #pragma once
 #include <Eigen/Core>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::control::pampc {
 
 inline constexpr int kNx = 10;  // x = [p_WB (3), q_WB (4: w x y z), v_WB (3)]
@@ -31,7 +33,7 @@ Eigen::Vector4d camera_forward_tilted_down(double tilt_rad);
 struct PampcModelParams {
   double dt_s = 0.1;   // B.5.1: dt = 0.1 s, t_h = 2 s
   int horizon_n = 20;
-  double gravity_mps2 = 9.81;
+  double gravity_mps2 = kGravity_mps2;
   // Point of interest in W and camera extrinsics T_BC = [p_BC, q_BC] (B.4); pampc_420g camera
   // forward-looking, tilted 45° down (B.5.1). The flight graph sets T_BC from the vehicle's
   // camera (config/vehicles), so these are not config keys of their own.

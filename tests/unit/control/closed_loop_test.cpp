@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/position_controller.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "test_vehicle.hpp"
@@ -34,7 +35,7 @@ struct RigidBody {
       f += h / alpha_s * (f_des - f);
       const Eigen::Vector4d w = allocation * f;
       const Eigen::Vector3d f_drag_B = -drag_Nspm.cwiseProduct(q.inverse() * v);
-      const Eigen::Vector3d a = q * (Eigen::Vector3d(0, 0, w(0)) + f_drag_B) / mass + Eigen::Vector3d(0, 0, -9.81);
+      const Eigen::Vector3d a = q * (Eigen::Vector3d(0, 0, w(0)) + f_drag_B) / mass + gravity_W();
       p += h * v;
       v += h * a;
       omega += h * J.inverse() * (w.tail<3>() - omega.cross(J * omega));
@@ -55,7 +56,7 @@ TEST(ClosedLoop, RecoversFromPositionAndYawErrorsInEveryMorphology) {
     ASSERT_TRUE(rc.init(v, {}));
     RigidBody body{rc.morphology().mass_kg, rc.morphology().J_B, rc.morphology().allocation,
                    v.alpha_s};
-    body.f = rc.morphology().allocation.inverse().col(0) * body.mass * 9.81;
+    body.f = rc.morphology().allocation.inverse().col(0) * body.mass * kGravity_mps2;
     body.p = Eigen::Vector3d(0.5, -0.4, -0.3);
     body.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
     msg::ReferenceState ref;
@@ -86,7 +87,7 @@ double lag_behind_moving_reference(bool drag_feedforward) {
   RateController rc;
   EXPECT_TRUE(rc.init(v, {}));
   RigidBody body{rc.morphology().mass_kg, rc.morphology().J_B, rc.morphology().allocation, v.alpha_s};
-  body.f = rc.morphology().allocation.inverse().col(0) * body.mass * 9.81;
+  body.f = rc.morphology().allocation.inverse().col(0) * body.mass * kGravity_mps2;
   body.drag_Nspm = Eigen::Vector3d(0.2, 0.2, 0.3);
   PositionControllerParams params;
   params.drag_feedforward = drag_feedforward;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/morphology_model.hpp"
 #include "test_vehicle.hpp"
 
@@ -46,7 +47,7 @@ TEST_P(AllocationTest, RoundTripForFeasibleWrenches) {
 
 TEST_P(AllocationTest, SacrificesOnlyYawWhenOnlyYawIsInfeasible) {
   // Hover thrust with moderate roll/pitch is feasible; a huge yaw torque is not.
-  const double T = model_.mass_kg * 9.81;
+  const double T = model_.mass_kg * kGravity_mps2;
   const Eigen::Vector3d tau(0.02, -0.015, 0.5);
   const AllocationResult r = alloc_.solve(T, tau);
   EXPECT_TRUE(r.saturated);
@@ -82,7 +83,7 @@ TEST_P(AllocationTest, ShiftsThrustToKeepRollPitch) {
 }
 
 TEST_P(AllocationTest, ScalesRollPitchOnlyWhenNoThrustFits) {
-  const double T = model_.mass_kg * 9.81;
+  const double T = model_.mass_kg * kGravity_mps2;
   const Eigen::Vector3d tau(3.0, -2.0, 0.0);  // far beyond any arm's authority
   const AllocationResult r = alloc_.solve(T, tau);
   EXPECT_TRUE(r.saturated);

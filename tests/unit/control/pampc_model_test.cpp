@@ -10,10 +10,12 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::control::pampc {
 namespace {
 
-constexpr double kG = 9.81;
+constexpr double kG = kGravity_mps2;
 
 StateVec make_state(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, const Eigen::Vector3d& v) {
   StateVec x;

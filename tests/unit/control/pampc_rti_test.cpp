@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::control::pampc {
 namespace {
 
@@ -24,7 +26,7 @@ TEST(PampcRti, HoverToHoverConvergesOnTheModel) {
   mpc.reset(x);
   StageReference target;
   target.x_ref = hover_at({1.0, 1.0, 1.0});
-  target.u_ref(0) = 9.81;
+  target.u_ref(0) = kGravity_mps2;
   for (int k = 0; k <= kHorizon; ++k) mpc.set_reference(k, target);
   // Closed loop on the model at 100 Hz: one RTI per tick, the plant integrates 10 ms per tick.
   PampcModelParams fine = params.model;
@@ -56,7 +58,7 @@ TEST(PampcRti, FeedbackPredictorMatchesTheQpSolvedAtTheNewState) {
   params.model.p_f_W = Eigen::Vector3d(3.0, 0.5, 0.0);
   StageReference target;
   target.x_ref = hover_at({1.0, 1.0, 1.0});
-  target.u_ref(0) = 9.81;
+  target.u_ref(0) = kGravity_mps2;
   const StateVec x0 = hover_at({0.0, 0.0, 1.0});
   StateVec dir = StateVec::Zero();
   dir.segment<3>(0) << 0.3, -0.2, 0.1;

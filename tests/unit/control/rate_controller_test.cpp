@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/control/motor_model.hpp"
 #include "test_vehicle.hpp"
 
@@ -43,7 +44,7 @@ class RateControllerTest : public ::testing::TestWithParam<std::array<double, 4>
     ASSERT_TRUE(rc_.init(vehicle_, {}));
     plant_ = Plant{rc_.morphology().J_B, rc_.morphology().allocation, vehicle_.alpha_s};
     // Start at hover thrust.
-    plant_.f = rc_.morphology().allocation.inverse().col(0) * rc_.morphology().mass_kg * 9.81;
+    plant_.f = rc_.morphology().allocation.inverse().col(0) * rc_.morphology().mass_kg * kGravity_mps2;
   }
   msg::VehicleDescription vehicle_;
   RateController rc_;
@@ -59,7 +60,7 @@ TEST_P(RateControllerTest, TracksRateStepsWithoutSaturating) {
     const double step = axis == 2 ? 0.3 : 1.0;
     msg::RateThrustCommand cmd;
     cmd.armed = true;
-    cmd.c_mps2 = 9.81;
+    cmd.c_mps2 = kGravity_mps2;
     for (int k = 0; k < 100; ++k) plant_.step(rc_.step(cmd, plant_.omega, kDt), kDt);  // settle
     cmd.omega_B_des(axis) = step;
     double t_in_band = -1.0;
@@ -80,7 +81,7 @@ TEST_P(RateControllerTest, TracksRateStepsWithoutSaturating) {
 TEST_P(RateControllerTest, HoldsHoverWithThrustsSummingToWeight) {
   msg::RateThrustCommand cmd;
   cmd.armed = true;
-  cmd.c_mps2 = 9.81;
+  cmd.c_mps2 = kGravity_mps2;
   msg::MotorCommand out;
   for (int k = 0; k < 1000; ++k) {
     out = rc_.step(cmd, plant_.omega, 0.001);
@@ -101,7 +102,7 @@ TEST_P(RateControllerTest, RejectsAnInitialRateDisturbance) {
   plant_.omega = Eigen::Vector3d(3.0, -2.0, 0.5);
   msg::RateThrustCommand cmd;
   cmd.armed = true;
-  cmd.c_mps2 = 9.81;
+  cmd.c_mps2 = kGravity_mps2;
   for (int k = 0; k < 500; ++k) plant_.step(rc_.step(cmd, plant_.omega, 0.001), 0.001);
   EXPECT_LT(plant_.omega.norm(), 0.05);
 }
@@ -115,7 +116,7 @@ TEST(RateController, DisarmedGivesZeroAndResetsTheMotorEstimate) {
   ASSERT_TRUE(rc.init(test::foldable_vehicle(), {}));
   msg::RateThrustCommand cmd;
   cmd.armed = true;
-  cmd.c_mps2 = 9.81;
+  cmd.c_mps2 = kGravity_mps2;
   for (int k = 0; k < 50; ++k) rc.step(cmd, Eigen::Vector3d::Zero(), 0.001);
   cmd.omega_B_des = Eigen::Vector3d(1.0, 0.0, 0.0);
   rc.step(cmd, Eigen::Vector3d::Zero(), 0.001);

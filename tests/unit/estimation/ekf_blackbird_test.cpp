@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "core/msg/gravity.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/estimation/ekf.hpp"
 
 namespace swiftlet::estimation {
@@ -27,7 +29,7 @@ const char* const kCsv = SWIFTLET_DATA_DIR "/imu_blackbird/clover_yawforward_max
 const char* const kHeader =
     "t_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,thrust_x,"
     "thrust_y,thrust_z,p_x_m,p_y_m,p_z_m,q_w,q_x,q_y,q_z,v_x_mps,v_y_mps,v_z_mps";
-const Eigen::Vector3d kGravity_W(0.0, 0.0, -9.81);
+const Eigen::Vector3d kGravity_W = gravity_W();
 
 // One CSV row, in the frames of the source: I is the IMU frame, W the mocap world (z up).
 struct Row {
@@ -46,7 +48,7 @@ bool parse_stamp(const std::string& s, int64_t& ns) {
     if (c < '0' || c > '9') return false;
   }
   frac.resize(9, '0');
-  ns = std::stoll(s.substr(0, dot)) * 1'000'000'000LL + std::stoll(frac);
+  ns = std::stoll(s.substr(0, dot)) * kNsPerS + std::stoll(frac);
   return true;
 }
 
@@ -110,7 +112,7 @@ TEST(EkfBlackbird, PositionUpdatesRecoverVelocityAndAttitude) {
   double res_WI = 0.0, res_IW = 0.0;
   int n_res = 0;
   for (size_t i = 1; i + 1 < rows.size(); ++i) {
-    const double dt = 1e-9 * static_cast<double>(rows[i + 1].stamp_ns - rows[i - 1].stamp_ns);
+    const double dt = ns_to_s(rows[i + 1].stamp_ns - rows[i - 1].stamp_ns);
     const Eigen::Vector3d a_W = (rows[i + 1].v_W - rows[i - 1].v_W) / dt;
     res_WI += (rows[i].q * rows[i].acc_I + kGravity_W - a_W).squaredNorm();
     res_IW += (rows[i].q.conjugate() * rows[i].acc_I + kGravity_W - a_W).squaredNorm();

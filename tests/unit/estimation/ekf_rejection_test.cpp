@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/msg/gravity.hpp"
 #include "pipelines/estimation/ekf.hpp"
 
 namespace swiftlet::estimation {
@@ -18,7 +19,7 @@ constexpr int64_t kMs = 1'000'000;
 msg::ImuSample rest_imu(int64_t stamp_ns) {
   msg::ImuSample imu;
   imu.header.stamp_ns = stamp_ns;
-  imu.f_B = Eigen::Vector3d(0.0, 0.0, 9.81);
+  imu.f_B = Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
   return imu;
 }
 
@@ -133,7 +134,7 @@ TEST(EkfRejection, ImuStampGuards) {
   EXPECT_EQ(ekf.estimate().header.stamp_ns, 10 * kMs);
   // A 0.5 s gap with a wild sample: held, not integrated.
   msg::ImuSample wild = rest_imu(510 * kMs);
-  wild.f_B = Eigen::Vector3d(50.0, 0.0, 9.81);
+  wild.f_B = Eigen::Vector3d(50.0, 0.0, kGravity_mps2);
   const Ekf::Cov P_before = ekf.covariance();
   ekf.propagate(wild);
   EXPECT_EQ(ekf.estimate().header.stamp_ns, 510 * kMs);

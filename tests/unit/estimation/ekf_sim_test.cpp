@@ -11,6 +11,8 @@
 #include <random>
 #include <vector>
 
+#include "core/msg/gravity.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/estimation/ekf.hpp"
 #include "pipelines/estimation/so3.hpp"
 #include "sim_trajectory.hpp"
@@ -47,17 +49,17 @@ SimData make_sim(double duration_s, double poses_until_s, uint32_t seed) {
   std::normal_distribution<double> n01(0.0, 1.0);
   auto noise3 = [&](double sigma) { return Eigen::Vector3d(sigma * n01(rng), sigma * n01(rng),
                                                            sigma * n01(rng)); };
-  const double dt = 1e-9 * static_cast<double>(kImuPeriod_ns);
+  const double dt = ns_to_s(kImuPeriod_ns);
   // A white-noise density sigma_c sampled at rate 1/dt has per-sample std sigma_c / sqrt(dt).
   const double sa = p.sigma_acc_noise / std::sqrt(dt);
   const double sg = p.sigma_gyro_noise / std::sqrt(dt);
   const double sigma_p = 0.01, sigma_q = 0.01;
-  const Eigen::Vector3d g_W(0.0, 0.0, -9.81);
+  const Eigen::Vector3d g_W = gravity_W();
   SimData d;
-  const auto n = static_cast<int64_t>(duration_s * 1e9) / kImuPeriod_ns;
+  const auto n = s_to_ns(duration_s) / kImuPeriod_ns;
   for (int64_t i = 0; i <= n; ++i) {
     const int64_t stamp = i * kImuPeriod_ns;
-    const TruthSample s = truth_at(1e-9 * static_cast<double>(stamp));
+    const TruthSample s = truth_at(ns_to_s(stamp));
     d.truth.push_back(s);
     msg::ImuSample imu;
     imu.header.stamp_ns = stamp;
@@ -65,7 +67,7 @@ SimData make_sim(double duration_s, double poses_until_s, uint32_t seed) {
     imu.f_B = s.q_WB.conjugate() * (s.a_WB - g_W) + kTrueBa + noise3(sa);
     imu.omega_B = s.omega_B + kTrueBg + noise3(sg);
     d.imu.push_back(imu);
-    if (stamp % kPosePeriod_ns == 0 && 1e-9 * static_cast<double>(stamp) <= poses_until_s) {
+    if (stamp % kPosePeriod_ns == 0 && ns_to_s(stamp) <= poses_until_s) {
       msg::PoseMeasurement z;
       z.header.stamp_ns = stamp;
       z.p_WB = s.p_WB + noise3(sigma_p);

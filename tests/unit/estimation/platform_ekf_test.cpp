@@ -10,6 +10,8 @@
 #include <functional>
 #include <random>
 
+#include "core/msg/time.hpp"
+
 namespace swiftlet::estimation {
 namespace {
 
@@ -66,7 +68,7 @@ RunResult run(const Path& path) {
   std::normal_distribution<double> n(0.0, 0.05);
   RunResult out;
   for (int64_t t = 0; t <= 20000 * kMs; t += 50 * kMs) {
-    const double ts = static_cast<double>(t) * 1e-9;
+    const double ts = ns_to_s(t);
     const bool gap = ts > 12.0 && ts < 14.0;
     if (std::abs(ts - 14.0) < 1e-9) {
       const PlatformPrediction p = ekf.predict(t);
@@ -108,20 +110,20 @@ TEST(PlatformEkf, WithoutTurnRateItIsTheConstantVelocityModelOfF2) {
   p.sigma_omega_rw = 0.0;
   p.init_sigma_omega_radps = 0.0;
   PlatformEkf ekf(p);
-  for (int64_t t = 0; t <= 10000 * kMs; t += 50 * kMs) ekf.update(circle(static_cast<double>(t) * 1e-9).p, t);
+  for (int64_t t = 0; t <= 10000 * kMs; t += 50 * kMs) ekf.update(circle(ns_to_s(t)).p, t);
   EXPECT_EQ(ekf.state()(5), 0.0);
 }
 
 TEST(PlatformEkf, RejectsOutliersAndStaleDetections) {
   PlatformEkf ekf;
   int64_t t = 0;
-  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(static_cast<double>(t) * 1e-9).p, t);
+  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(ns_to_s(t)).p, t);
   ASSERT_TRUE(ekf.initialized());
-  EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + Eigen::Vector3d(3, 0, 0), t),
+  EXPECT_EQ(ekf.update(line(ns_to_s(t)).p + Eigen::Vector3d(3, 0, 0), t),
             PlatformEkf::Update::Rejected);
   EXPECT_EQ(ekf.rejected(), 1u);
   EXPECT_EQ(ekf.update(line(1.0).p, 1000 * kMs), PlatformEkf::Update::Stale);
-  EXPECT_EQ(ekf.update(line(static_cast<double>(t + 50 * kMs) * 1e-9).p, t + 50 * kMs), PlatformEkf::Update::Accepted);
+  EXPECT_EQ(ekf.update(line(ns_to_s(t + 50 * kMs)).p, t + 50 * kMs), PlatformEkf::Update::Accepted);
 }
 
 // A filter confidently on the wrong course rejects every true detection; a run of
@@ -129,23 +131,23 @@ TEST(PlatformEkf, RejectsOutliersAndStaleDetections) {
 TEST(PlatformEkf, ARunOfRejectionsReinitializesOnTheDetections) {
   PlatformEkf ekf;
   int64_t t = 0;
-  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(static_cast<double>(t) * 1e-9).p, t);
+  for (; t <= 3000 * kMs; t += 50 * kMs) ekf.update(line(ns_to_s(t)).p, t);
   ASSERT_TRUE(ekf.initialized());
   // The pad is really 4 m to the side of where the filter believes (e.g. a wrong first fix).
   const Eigen::Vector3d offset(0.0, 4.0, 0.0);
   const int run = PlatformEkfParams{}.reinit_after_rejections;
   for (int i = 1; i < run; ++i, t += 50 * kMs) {
-    EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t), PlatformEkf::Update::Rejected);
+    EXPECT_EQ(ekf.update(line(ns_to_s(t)).p + offset, t), PlatformEkf::Update::Rejected);
   }
   EXPECT_EQ(ekf.reinits(), 0u);
-  EXPECT_EQ(ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t), PlatformEkf::Update::Initializing);
+  EXPECT_EQ(ekf.update(line(ns_to_s(t)).p + offset, t), PlatformEkf::Update::Initializing);
   EXPECT_EQ(ekf.reinits(), 1u);
   for (int i = 0; i < 40; ++i) {
     t += 50 * kMs;
-    ekf.update(line(static_cast<double>(t) * 1e-9).p + offset, t);
+    ekf.update(line(ns_to_s(t)).p + offset, t);
   }
   ASSERT_TRUE(ekf.initialized());
-  EXPECT_LT((ekf.predict(t).p_W - (line(static_cast<double>(t) * 1e-9).p + offset)).norm(), 0.1);
+  EXPECT_LT((ekf.predict(t).p_W - (line(ns_to_s(t)).p + offset)).norm(), 0.1);
 }
 
 // The sim's figure-eight (sim/platform_path): two tangent circles of 6 m at 4.2 m/s, the turn
@@ -176,8 +178,8 @@ FlipResult run_flips(const PlatformEkfParams& p) {
   FlipResult out;
   double sum = 0.0;
   int count = 0;
-  for (int64_t t = 0; t <= static_cast<int64_t>(3.0 * kLobeT * 1e9); t += 50 * kMs) {
-    const double ts = static_cast<double>(t) * 1e-9;
+  for (int64_t t = 0; t <= s_to_ns(3.0 * kLobeT); t += 50 * kMs) {
+    const double ts = ns_to_s(t);
     ekf.update(tangent_circles(ts).p + Eigen::Vector3d(n(rng), n(rng), n(rng)), t);
     if (ts < 0.5 * kLobeT) continue;  // converged on the first lobe
     const double since_flip = std::fmod(ts, kLobeT);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "gap_test_util.hpp"
 #include "pipelines/planning/gap_camera_yaw.hpp"
 
@@ -12,7 +13,7 @@ namespace swiftlet::planning {
 namespace {
 
 using test::make_gap;
-const Eigen::Vector3d kG(0.0, 0.0, -9.81);
+const Eigen::Vector3d kG = gravity_W();
 
 ApproachParams small_grid() {
   ApproachParams p;

@@ -5,13 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "gap_test_util.hpp"
 
 namespace swiftlet::planning {
 namespace {
 
 using test::make_gap;
-const Eigen::Vector3d kG(0.0, 0.0, -9.81);
+const Eigen::Vector3d kG = gravity_W();
 
 void expect_valid_traverse(const GapPose& gap, const TraverseParams& prm, const TraverseTrajectory& tr) {
   ASSERT_TRUE(tr.ok);

@@ -9,10 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
+
 namespace swiftlet::planning {
 namespace {
 
-const Eigen::Vector3d kG(0.0, 0.0, -9.81);
+const Eigen::Vector3d kG = gravity_W();
 // 2049 samples on the dyadic grid s = k / 2048: it contains every section end the recursion can
 // create (depth ≤ 11), i.e. every point where check_inputs can find a witness of infeasibility.
 constexpr int kGrid = 2048;

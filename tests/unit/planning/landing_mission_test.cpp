@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/msg/reference_sampling.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::mission {
 namespace {
@@ -44,7 +45,7 @@ Outcome fly(const PadAt& pad_at, double gap_from_s, double gap_s) {
   out.modes.push_back(msg::MissionMode::Idle);
   double track_since = -1.0;
   for (int64_t t = 0; t < 90'000 * kMs; t += 20 * kMs) {
-    const double ts = static_cast<double>(t) * 1e-9;
+    const double ts = ns_to_s(t);
     const Pad pad = pad_at(ts);
     const double h = x.p_WB.z() - pad.p.z();
     const double footprint = 0.8 * std::max(x.p_WB.z(), 0.1);  // ~77° field of view, down

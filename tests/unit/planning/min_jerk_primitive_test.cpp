@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/msg/reference_sampling.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::planning {
 namespace {
@@ -61,7 +62,7 @@ TEST(MinJerkPrimitive, SegmentSamplingMatchesPrimitive) {
   const int64_t t0 = 5'000'000'000;
   const msg::ReferenceSegment seg = to_segment(m, t0, 0.1, 0.5, true);
   for (double t = 0.0; t <= 2.0; t += 0.25) {
-    const msg::ReferenceState r = msg::sample(seg, t0 + static_cast<int64_t>(t * 1e9));
+    const msg::ReferenceState r = msg::sample(seg, t0 + s_to_ns(t));
     EXPECT_LT((r.p_W - m.position(t)).norm(), 1e-9);
     EXPECT_LT((r.v_W - m.velocity(t)).norm(), 1e-9);
     EXPECT_LT((r.a_W - m.acceleration(t)).norm(), 1e-9);

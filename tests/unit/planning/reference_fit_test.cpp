@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/msg/reference_sampling.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -36,7 +37,7 @@ TEST(FitQuinticSegment, CircleAtThreeMetresPerSecondFitsToMillimetres) {
   double max_p = 0.0, max_v = 0.0, max_a = 0.0;
   for (int i = 0; i <= 220; ++i) {
     const double t = T * i / 220.0;
-    const msg::ReferenceState s = msg::sample(seg, static_cast<int64_t>(std::llround(t * 1e9)));
+    const msg::ReferenceState s = msg::sample(seg, s_to_ns(t));
     max_p = std::max(max_p, (s.p_W - circle(t)).norm());
     max_v = std::max(max_v, (s.v_W - v * Eigen::Vector3d(-std::sin(w * t), std::cos(w * t), 0.0)).norm());
     max_a = std::max(max_a, (s.a_W + w * w * Eigen::Vector3d(circle(t).x(), circle(t).y(), 0.0)).norm());

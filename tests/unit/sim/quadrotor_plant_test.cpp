@@ -9,12 +9,13 @@
 
 #include <Eigen/Dense>
 
+#include "core/msg/gravity.hpp"
 #include "sim/quadrotor_plant.hpp"
 
 namespace swiftlet::sim {
 namespace {
 
-constexpr double kG = 9.81;
+constexpr double kG = kGravity_mps2;
 constexpr double kPi = 3.14159265358979323846;
 
 msg::VehicleDescription test_vehicle() {

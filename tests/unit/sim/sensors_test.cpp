@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "core/msg/gravity.hpp"
+#include "core/msg/time.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
@@ -74,7 +76,7 @@ TEST(ImuModel, BiasesFollowInitialSigmaAndRandomWalk) {
 TEST(ImuModel, SameSeedSameSamples) {
   ImuModel a(ImuModelParams{}, 42), b(ImuModelParams{}, 42), c(ImuModelParams{}, 43);
   PlantState s;
-  s.f_B = Eigen::Vector3d(0, 0, 9.81);
+  s.f_B = Eigen::Vector3d(0, 0, kGravity_mps2);
   for (int k = 0; k < 100; ++k) {
     s.t_ns = k * 1'000'000;
     const msg::ImuSample sa = a.sample(s, 1e-3), sb = b.sample(s, 1e-3), sc = c.sample(s, 1e-3);
@@ -87,7 +89,7 @@ TEST(ImuModel, SameSeedSameSamples) {
 PlantState moving_state(int64_t t_ns) {
   PlantState s;
   s.t_ns = t_ns;
-  const double t = 1e-9 * static_cast<double>(t_ns);
+  const double t = ns_to_s(t_ns);
   s.p_WB = Eigen::Vector3d(std::sin(t), 2.0 * t, 1.0);
   s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * t, Eigen::Vector3d(1, 2, 3).normalized()));
   return s;

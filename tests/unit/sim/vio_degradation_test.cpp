@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/msg/time.hpp"
 #include "sim/landmark_visibility.hpp"
 #include "sim/pose_sensor.hpp"
 
@@ -91,7 +92,7 @@ Recorded run(const PoseSensorParams& p, uint64_t seed, const LandmarkWorld* worl
   msg::PoseMeasurement z;
   for (int64_t k = 0; k <= static_cast<int64_t>(seconds * 1000); ++k) {
     const int64_t t = k * 1'000'000;
-    sensor.observe(level({0, 0, 1.5}, yaw(1e-9 * static_cast<double>(t)), t));
+    sensor.observe(level({0, 0, 1.5}, yaw(ns_to_s(t)), t));
     while (sensor.pop_ready(t, z)) r.z.push_back(z);
   }
   r.stats = sensor.vio_stats();
@@ -121,10 +122,10 @@ TEST(VioDegradation, WithoutLandmarksInViewNoiseGrowsThenTrackIsLost) {
   const PoseSensorParams p = no_pad();
   const Recorded r = run(p, 3, &world, 5.0, [](double) { return 0.0; });
   EXPECT_TRUE(r.stats.track_lost);
-  EXPECT_NEAR(1e-9 * static_cast<double>(r.stats.lost_at_ns), p.lost_after_s, 1.0 / p.rate_hz + 1e-9);
+  EXPECT_NEAR(ns_to_s(r.stats.lost_at_ns), p.lost_after_s, 1.0 / p.rate_hz + 1e-9);
   // Poses only until the loss, each reporting the inflated noise plus the drift's growing spread.
   ASSERT_FALSE(r.z.empty());
-  EXPECT_LT(1e-9 * static_cast<double>(r.z.back().header.stamp_ns), p.lost_after_s);
+  EXPECT_LT(ns_to_s(r.z.back().header.stamp_ns), p.lost_after_s);
   EXPECT_NEAR(static_cast<double>(r.z.size()), p.lost_after_s * p.rate_hz, 1.0);
   double prev_sigma = 0.0;
   for (const auto& z : r.z) {
@@ -132,7 +133,7 @@ TEST(VioDegradation, WithoutLandmarksInViewNoiseGrowsThenTrackIsLost) {
     EXPECT_GE(z.sigma_p_m, prev_sigma);
     prev_sigma = z.sigma_p_m;
   }
-  const double t_last = 1e-9 * static_cast<double>(r.z.back().header.stamp_ns);
+  const double t_last = ns_to_s(r.z.back().header.stamp_ns);
   const double spread = p.drift_rw_mps_per_sqrt_s * std::pow(t_last, 1.5) / std::sqrt(3.0);
   EXPECT_NEAR(prev_sigma, p.degraded_noise_gain * p.sigma_p_m + spread, 1e-9);
   EXPECT_GT(r.stats.dropped_captures, 100u);
@@ -154,7 +155,7 @@ TEST(VioDegradation, DriftAccumulatesWhileDegradedAndPersistsAfter) {
   EXPECT_GT(drift.norm(), 1e-3);
   Eigen::Vector3d at_recovery = Eigen::Vector3d::Zero();
   for (const auto& z : r.z) {
-    const double t = 1e-9 * static_cast<double>(z.header.stamp_ns);
+    const double t = ns_to_s(z.header.stamp_ns);
     const Eigen::Vector3d offset = z.p_WB - Eigen::Vector3d(0, 0, 1.5);
     if (t < 1.0) {
       EXPECT_EQ(offset, Eigen::Vector3d::Zero());

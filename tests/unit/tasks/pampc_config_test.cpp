@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "tasks/sim_config.hpp"
 
 namespace swiftlet::tasks {
@@ -23,7 +24,7 @@ TEST(PampcConfig, VehicleMatchesThesis) {
   // 220 mm motor to motor across the diagonal: rotor axes at √2·l + b from the centre (X).
   EXPECT_NEAR(2.0 * (std::sqrt(2.0) * v.l_pivot_m + v.b_arm_m), 0.220, 1e-4);
   for (double th : v.theta_rad) EXPECT_NEAR(th, M_PI / 4, 1e-12);
-  EXPECT_NEAR(4.0 * v.f_max_N / (v.total_mass_kg() * 9.81), 2.0, 0.05);  // thrust-to-weight ~2
+  EXPECT_NEAR(4.0 * v.f_max_N / (v.total_mass_kg() * kGravity_mps2), 2.0, 0.05);  // thrust-to-weight ~2
   EXPECT_LE(v.r_rot_m, 0.0635 + 1e-12);                                   // 5" props or smaller
   // Props clear each other: adjacent rotor axes are 220 mm / √2 apart.
   EXPECT_GT(0.220 / std::sqrt(2.0), 2.0 * v.r_rot_m);

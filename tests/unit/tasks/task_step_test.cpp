@@ -2,6 +2,7 @@
 // Tasks tested as glue: step() on in-memory channels with hand-built ticks, no runtime, no threads.
 #include <gtest/gtest.h>
 
+#include "core/msg/gravity.hpp"
 #include "tasks/controller_task.hpp"
 #include "tasks/ekf_task.hpp"
 #include "tasks/rate_loop_task.hpp"
@@ -98,7 +99,7 @@ TEST(RateLoopTask, HoverCommandBalancesGravityAndDisarmedIsZero) {
 
   msg::RateThrustCommand hover;
   hover.armed = true;
-  hover.c_mps2 = 9.81;
+  hover.c_mps2 = kGravity_mps2;
   cmd_in.push(hover);
   msg::ImuSample s;
   s.header.wall_ns = 1;  // any positive entry time enables the latency statistic
@@ -122,7 +123,7 @@ TEST(EkfTask, PublishesInvalidUntilThePoseArrivesThenTracksIt) {
   for (int i = 1; i <= 4; ++i) {
     msg::ImuSample s;
     s.header.stamp_ns = i * 1'000'000;
-    s.f_B = {0, 0, 9.81};
+    s.f_B = {0, 0, kGravity_mps2};
     imu.push(s);
   }
   task.step(Tick{4'000'000, 0, 0});
@@ -137,7 +138,7 @@ TEST(EkfTask, PublishesInvalidUntilThePoseArrivesThenTracksIt) {
   for (int i = 5; i <= 8; ++i) {
     msg::ImuSample s;
     s.header.stamp_ns = i * 1'000'000;
-    s.f_B = {0, 0, 9.81};
+    s.f_B = {0, 0, kGravity_mps2};
     imu.push(s);
   }
   task.step(Tick{8'000'000, 4'000'000, 1});
