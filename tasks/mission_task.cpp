@@ -17,7 +17,7 @@ void MissionTask::step(const Tick& tick) {
   const mission::Mission::Output o = mission_.step(
       {.estimate = estimate_, .detections = {detections_.data(), n_det}, .ranges = {ranges_.data(), n_range}},
       tick.now_ns);
-  if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", static_cast<double>(tick.now_ns) * 1e-9, msg::to_string(o.mode));
+  if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", ns_to_s(tick.now_ns), msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
   msg::MissionStatus status;
   status.header.stamp_ns = tick.now_ns;

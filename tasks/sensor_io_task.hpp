@@ -9,7 +9,7 @@
 #include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "drivers/interfaces.hpp"
 
 namespace swiftlet::tasks {

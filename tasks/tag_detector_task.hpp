@@ -21,7 +21,7 @@
 #include "core/msg/target_detection.hpp"
 #include "pipelines/estimation/estimate_history.hpp"
 #include "core/task.hpp"
-#include "core/time.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "pipelines/perception/tag_pose.hpp"
 

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "core/msg/camera.hpp"
+#include "core/msg/gravity.hpp"
 
 namespace swiftlet::msg {
 
@@ -59,7 +60,7 @@ struct VehicleDescription {
   // Values each in range but not a vehicle that can fly.
   template <class R> void valid(R& report) const {
     if (f_max_N <= f_min_N) report("f_max_N", "must exceed f_min_N");
-    if (4.0 * f_max_N <= total_mass_kg() * 9.81) {
+    if (4.0 * f_max_N <= total_mass_kg() * kGravity_mps2) {
       report("f_max_N", "four rotors cannot lift the vehicle's " + std::to_string(total_mass_kg()) + " kg");
     }
   }
