@@ -28,6 +28,8 @@ class ChannelBase {
   uint64_t pushed() const { return pushed_.load(std::memory_order_relaxed); }
   uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
   virtual size_t capacity() const = 0;
+  // A message lost before it reached the queue (e.g. no buffer for a frame copy): counted as a drop.
+  void note_dropped() { dropped_.fetch_add(1, std::memory_order_relaxed); }
   // Wakes `w` on every successful push; set at wiring, before any task runs.
   void set_wakeup(Wakeup* w) { wakeup_ = w; }
 

@@ -57,8 +57,11 @@ class FramePool {
     }
     return any;
   }
+  // Consumer side, every frame in order (the recorder's copies).
+  bool take_next(msg::CameraFrame& out) { return filled_.pop(out); }
   void release(uint32_t slot) { free_.push(slot); }
 
+  bool empty() const { return filled_.empty(); }
   const ChannelBase& filled_channel() const { return filled_; }
   Channel<msg::CameraFrame>& filled() { return filled_; }
   uint64_t dropped_no_slot() const { return dropped_no_slot_; }

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "core/msg_codec.hpp"
 
+#include <algorithm>
 #include <array>
+
+#include "core/msg/time.hpp"
 
 namespace swiftlet::codec {
 
@@ -373,6 +376,128 @@ bool Codec<msg::RangeSample>::decode(const json& j, msg::RangeSample& m, std::st
   f.num("range_m", m.range_m);
   f.num("valid", m.valid);
   return f.ok();
+}
+
+// ---- Camera frames (foxglove.RawImage) -------------------------------------------------------
+namespace {
+constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+}  // namespace
+
+std::string base64_encode(const uint8_t* data, size_t n) {
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const uint32_t v = (uint32_t{data[i]} << 16) | (uint32_t{data[i + 1]} << 8) | data[i + 2];
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += kBase64[(v >> 6) & 63];
+    out += kBase64[v & 63];
+  }
+  if (i < n) {
+    const uint32_t v = (uint32_t{data[i]} << 16) | (i + 1 < n ? uint32_t{data[i + 1]} << 8 : 0);
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += i + 1 < n ? kBase64[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+bool base64_decode(const std::string& text, std::vector<uint8_t>& out) {
+  if (text.size() % 4 != 0) return false;
+  std::array<int8_t, 256> value;
+  value.fill(-1);
+  for (int k = 0; k < 64; ++k) value[static_cast<uint8_t>(kBase64[k])] = static_cast<int8_t>(k);
+  out.clear();
+  out.reserve(text.size() / 4 * 3);
+  for (size_t i = 0; i < text.size(); i += 4) {
+    const bool last = i + 4 == text.size();
+    const int pad = last ? (text[i + 3] == '=') + (text[i + 2] == '=') : 0;
+    uint32_t v = 0;
+    for (size_t k = 0; k < 4; ++k) {
+      const char c = text[i + k];
+      if (c == '=' && static_cast<int>(k) >= 4 - pad) {
+        v <<= 6;
+        continue;
+      }
+      const int8_t d = value[static_cast<uint8_t>(c)];
+      if (d < 0) return false;
+      v = (v << 6) | static_cast<uint32_t>(d);
+    }
+    out.push_back(static_cast<uint8_t>(v >> 16));
+    if (pad < 2) out.push_back(static_cast<uint8_t>(v >> 8));
+    if (pad < 1) out.push_back(static_cast<uint8_t>(v));
+  }
+  return true;
+}
+
+const std::string& ImageCodec::json_schema() {
+  static const std::string s = [] {
+    json j = json::parse(schema("RawImage", {{"header", kHeader},
+                                             {"frame_id", R"({"type":"string"})"},
+                                             {"width", kInteger},
+                                             {"height", kInteger},
+                                             {"encoding", R"({"type":"string"})"},
+                                             {"step", kInteger},
+                                             {"data", R"({"type":"string","contentEncoding":"base64"})"}}));
+    j["properties"]["timestamp"] = json::parse(
+        R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0}}})");
+    return j.dump();
+  }();
+  return s;
+}
+
+json ImageCodec::encode(const msg::CameraFrame& f, const uint8_t* pixels) {
+  std::string data;
+  if (f.stride == f.width) {
+    data = base64_encode(pixels, static_cast<size_t>(f.width) * static_cast<size_t>(f.height));
+  } else {
+    std::vector<uint8_t> packed(static_cast<size_t>(f.width) * static_cast<size_t>(f.height));
+    for (int r = 0; r < f.height; ++r) {
+      std::copy_n(pixels + static_cast<size_t>(r) * static_cast<size_t>(f.stride), f.width,
+                  packed.begin() + static_cast<std::ptrdiff_t>(r) * f.width);
+    }
+    data = base64_encode(packed.data(), packed.size());
+  }
+  const int64_t t = f.header.stamp_ns;
+  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+          {"frame_id", "camera"},
+          {"width", f.width},
+          {"height", f.height},
+          {"encoding", "mono8"},
+          {"step", f.width},
+          {"data", std::move(data)},
+          {"header", header(f.header)}};
+}
+
+bool ImageCodec::decode(const json& j, msg::CameraFrame& frame, std::vector<uint8_t>& pixels, std::string& error) {
+  Fields f(j, error);
+  f.header(frame.header);
+  f.num("width", frame.width);
+  f.num("height", frame.height);
+  int32_t step = 0;
+  f.num("step", step);
+  if (!f.ok()) return false;
+  if (!j.contains("encoding") || j["encoding"] != "mono8") {
+    error = "field 'encoding': expected \"mono8\"";
+    return false;
+  }
+  if (frame.width <= 0 || frame.height <= 0 || frame.width > 8192 || frame.height > 8192 || step != frame.width) {
+    error = "field 'width'/'height'/'step': expected a packed image of 1..8192 pixels a side";
+    return false;
+  }
+  if (!j.contains("data") || !j["data"].is_string() || !base64_decode(j["data"].get<std::string>(), pixels)) {
+    error = "field 'data': expected base64 text";
+    return false;
+  }
+  if (pixels.size() != static_cast<size_t>(frame.width) * static_cast<size_t>(frame.height)) {
+    error = "field 'data': " + std::to_string(pixels.size()) + " bytes for a " + std::to_string(frame.width) + "x" +
+            std::to_string(frame.height) + " image";
+    return false;
+  }
+  frame.stride = frame.width;
+  return true;
 }
 
 }  // namespace swiftlet::codec

@@ -4,10 +4,13 @@
 // (shortest round-trip formatting), which replay relies on for bit-identical results.
 // Vectors are {"x","y","z"}, quaternions {"w","x","y","z"}, arrays plain lists.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "core/frame_pool.hpp"
 #include "core/msg/commands.hpp"
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/mission_status.hpp"
@@ -44,5 +47,20 @@ SWIFTLET_DECLARE_CODEC(msg::MissionStatus)
 SWIFTLET_DECLARE_CODEC(msg::TargetDetection)
 SWIFTLET_DECLARE_CODEC(msg::RangeSample)
 #undef SWIFTLET_DECLARE_CODEC
+
+// Camera frames as foxglove.RawImage (mono8; `data` base64 as Foxglove's JSON encoding of bytes)
+// so Foxglove's Image panel shows them, with our header beside the standard fields so a replay
+// feeds the detectors exactly the recorded frame (capture stamp, seq, trace id).
+struct ImageCodec {
+  static const char* schema_name() { return "foxglove.RawImage"; }
+  static const std::string& json_schema();
+  static nlohmann::json encode(const msg::CameraFrame& frame, const uint8_t* pixels);
+  // `frame.slot` is left alone; pixels come out packed (stride = width).
+  static bool decode(const nlohmann::json& j, msg::CameraFrame& frame, std::vector<uint8_t>& pixels, std::string& error);
+};
+
+// RFC 4648 base64 (written here: no Debian C++ library of ours has it).
+std::string base64_encode(const uint8_t* data, size_t n);
+bool base64_decode(const std::string& text, std::vector<uint8_t>& out);
 
 }  // namespace swiftlet::codec

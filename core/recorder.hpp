@@ -5,11 +5,13 @@
 // wait on it; chunks are flushed on a timer so a killed process loses at most that much.
 #pragma once
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/frame_pool.hpp"
 #include "core/mcap/mcap_writer.hpp"
 #include "core/msg_codec.hpp"
 
@@ -55,6 +57,45 @@ class Recorder {
     uint32_t sequence_ = 0;
   };
 
+  // Camera frames: push() copies the pixels into one of a few buffers allocated at wiring (a
+  // memcpy on the producer's thread, no allocation; no free buffer drops the frame, counted), the
+  // drain encodes them as foxglove.RawImage and frees the buffer.
+  class FrameTopic final : public TopicBase {
+   public:
+    FrameTopic(const std::string& name, int width, int height, uint16_t channel_id)
+        : pool_(width, height), queued_(name, FramePool::kSlots), channel_id_(channel_id) {}
+    void push(int64_t log_time_ns, const msg::CameraFrame& f, const uint8_t* pixels) {
+      uint32_t slot = 0;
+      if (f.width != pool_.width() || f.height != pool_.height() || !pool_.acquire(slot)) {
+        queued_.note_dropped();
+        return;
+      }
+      uint8_t* dst = pool_.data(slot);
+      for (int r = 0; r < f.height; ++r) {
+        std::memcpy(dst + static_cast<size_t>(r) * static_cast<size_t>(f.width),
+                    pixels + static_cast<size_t>(r) * static_cast<size_t>(f.stride), static_cast<size_t>(f.width));
+      }
+      msg::CameraFrame copy = f;
+      copy.slot = slot;
+      copy.stride = f.width;
+      queued_.push(Recorded<msg::CameraFrame>{log_time_ns, copy});
+    }
+    const ChannelBase& channel() const override { return queued_; }
+    void drain(std::vector<Pending>& out) override {
+      Recorded<msg::CameraFrame> r;
+      while (queued_.pop(r)) {
+        out.push_back({r.log_time_ns, channel_id_, sequence_++, codec::ImageCodec::encode(r.msg, pool_.data(r.msg.slot)).dump()});
+        pool_.release(r.msg.slot);
+      }
+    }
+
+   private:
+    FramePool pool_;
+    Channel<Recorded<msg::CameraFrame>> queued_;
+    uint16_t channel_id_;
+    uint32_t sequence_ = 0;
+  };
+
   // Start-up: false with a message if the file cannot be created.
   bool open(const std::string& path, std::string& error);
   bool is_open() const { return open_; }
@@ -66,6 +107,14 @@ class Recorder {
     const uint16_t channel = writer_.add_channel(schema, topic, "json");
     auto t = std::make_unique<Topic<T>>("record:" + topic, capacity, channel);
     Topic<T>& ref = *t;
+    topics_.push_back(std::move(t));
+    return ref;
+  }
+  FrameTopic& add_frame_topic(const std::string& topic, int width, int height) {
+    const uint16_t schema = schema_for(codec::ImageCodec::schema_name(), codec::ImageCodec::json_schema());
+    const uint16_t channel = writer_.add_channel(schema, topic, "json");
+    auto t = std::make_unique<FrameTopic>("record:" + topic, width, height, channel);
+    FrameTopic& ref = *t;
     topics_.push_back(std::move(t));
     return ref;
   }

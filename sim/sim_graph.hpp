@@ -40,6 +40,8 @@ class SimGraph {
 
   std::atomic<bool> stop{false};
   const tasks::FlightGraph& flight() const { return *flight_; }
+  // The configuration as the flight graph got it (the world fills in what it defines: the pad's tags).
+  const SimConfig& config() const { return cfg_; }
   const ScorerTask& scorer() const { return *scorer_; }
   const PlantState& plant_state() const { return plant_->state(); }
 

@@ -86,6 +86,7 @@ struct FlightConfig {
     v.section("rate_controller", rate_controller);
     if (!mission_params.empty()) v.section(mission_section(), mission_params);
     v.section("tag_detector", tag_detector);
+    v.section("tag_pose", tag_pose);  // in sim, the simulated pad sets it (sim/missions/landing.cpp)
     v.section("gap_detector", gap_detector);
     v.section("gap_pose", gap_pose);
     v.section("gap", gap);

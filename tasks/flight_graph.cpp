@@ -86,8 +86,16 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     sensor_io_->record_to(&recorder->add_topic<msg::ImuSample>("/imu", 256),
                           &recorder->add_topic<msg::PoseMeasurement>("/pose", 32),
                           needs.rangefinder ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
-    if (tag_task_) tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8));
-    if (gap_task_) gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8));
+    // One camera feeds the detector of this mission; its frames are recorded where they enter.
+    const msg::CameraDescription& camera = cfg.vehicle.camera;
+    if (tag_task_) {
+      tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8),
+                           &recorder->add_frame_topic("/camera", camera.width_px, camera.height_px));
+    }
+    if (gap_task_) {
+      gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8),
+                           &recorder->add_frame_topic("/camera", camera.width_px, camera.height_px));
+    }
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
     auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
     if (controller_) controller_->record_to(&rate_topic);

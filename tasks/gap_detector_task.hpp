@@ -12,6 +12,7 @@
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
 #include "core/frame_pool.hpp"
+#include "tasks/frame_input.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/camera.hpp"
@@ -34,16 +35,20 @@ class GapDetectorTask final : public Task {
   GapDetectorTask(perception::GapDetector& detector, const perception::GapPoseParams& params, const msg::CameraDescription& camera,
                   const msg::GapDescription& gap, FramePool& frames, std::vector<Channel<msg::PoseMeasurement>*> out);
   const TaskSpec& spec() const override { return spec_; }
-  bool has_input() const override { return !frames_.filled().empty(); }
+  bool has_input() const override { return !frames_.pool().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
-  void record_to(Recorder::Topic<msg::PoseMeasurement>* topic) { out_.record_to(topic); }
+  // Its outputs, and the frames it takes (what crosses the driver boundary, for replay).
+  void record_to(Recorder::Topic<msg::PoseMeasurement>* topic, Recorder::FrameTopic* frames) {
+    out_.record_to(topic);
+    frames_.record_to(frames);
+  }
 
  private:
   TaskSpec spec_{"gap_detector", OnData{}, 30, -1, 0};
   perception::GapDetector& detector_;
   perception::GapPose pose_;
-  FramePool& frames_;
+  FrameInput frames_;
   Publisher<msg::PoseMeasurement> out_;
   perception::GapDetection found_;
   Stats stats_;

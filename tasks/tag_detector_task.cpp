@@ -9,10 +9,10 @@ void TagDetectorTask::step(const Tick& tick) {
   msg::StateEstimate e;
   while (estimate_in_.pop(e)) history_.push(e);
   msg::CameraFrame frame;
-  if (!frames_.take_latest(frame)) return;
+  if (!frames_.take_latest(tick.now_ns, frame)) return;
   ++stats_.frames;
   const int64_t t0 = monotonic_now_ns();
-  const perception::GrayImageView view{frame.width, frame.height, frame.stride, frames_.data(frame.slot)};
+  const perception::GrayImageView view{frame.width, frame.height, frame.stride, frames_.pool().data(frame.slot)};
   const perception::TagDetectResult r = detector_.detect(view, found_);
   // The pad carries one large tag and possibly a small nested one (tag_pose.hpp): take the
   // detection with the largest decision margin whose pose is consistent.
@@ -30,7 +30,7 @@ void TagDetectorTask::step(const Tick& tick) {
       best_pose = pose;
     }
   }
-  frames_.release(frame.slot);
+  frames_.pool().release(frame.slot);
   const msg::StateEstimate* x = history_.at(frame.header.stamp_ns, kMaxEstimateAge);
   if (best != nullptr && x == nullptr) ++stats_.no_estimate;
   if (best != nullptr && x != nullptr) {

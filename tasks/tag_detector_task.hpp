@@ -14,6 +14,7 @@
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
 #include "core/frame_pool.hpp"
+#include "tasks/frame_input.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/camera.hpp"
@@ -40,20 +41,24 @@ class TagDetectorTask final : public Task {
                   const msg::CameraDescription& camera, FramePool& frames, Channel<msg::StateEstimate>& estimate,
                   std::vector<Channel<msg::TargetDetection>*> out)
       : detector_(detector), pose_(pose), camera_(camera), frames_(frames), estimate_in_(estimate), out_(std::move(out)) {
-    frames_.filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
+    frames_.pool().filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
   }
   const TaskSpec& spec() const override { return spec_; }
-  bool has_input() const override { return !frames_.filled().empty(); }
+  bool has_input() const override { return !frames_.pool().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
-  void record_to(Recorder::Topic<msg::TargetDetection>* topic) { out_.record_to(topic); }
+  // Its outputs, and the frames it takes (what crosses the driver boundary, for replay).
+  void record_to(Recorder::Topic<msg::TargetDetection>* topic, Recorder::FrameTopic* frames) {
+    out_.record_to(topic);
+    frames_.record_to(frames);
+  }
 
  private:
   TaskSpec spec_{"tag_detector", OnData{}, 30, -1, 0};
   perception::TagDetector& detector_;
   perception::TagPoseParams pose_;
   msg::CameraDescription camera_;
-  FramePool& frames_;
+  FrameInput frames_;
   Channel<msg::StateEstimate>& estimate_in_;
   Publisher<msg::TargetDetection> out_;
   // 32: 128 ms at 250 Hz covers a frame period and the detection time.

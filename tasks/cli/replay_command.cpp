@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// `swiftlet replay LOG.mcap`: the recorded configuration and sensor channels (/imu, /pose) drive
+// `swiftlet replay LOG.mcap`: the recorded configuration and what crossed the driver boundary
+// (/imu, /pose, /range, /camera frames) drive
 // the same flight graph in the lockstep runtime; its outputs are recorded to DIR/log.mcap and
 // compared message by message with the recorded ones (DIR/replay_diff.json). The pipelines are
 // deterministic, so the comparison is exact (only wall-clock fields are ignored).
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 
 #include <spdlog/spdlog.h>
 
@@ -19,6 +21,7 @@
 #include "tasks/cli/commands.hpp"
 #include "tasks/flight_config.hpp"
 #include "tasks/flight_graph.hpp"
+#include "tasks/mission_kit.hpp"
 #include "tasks/recorder_task.hpp"
 #include "tasks/replay_source_task.hpp"
 #include "tasks/cli/summary.hpp"
@@ -27,8 +30,9 @@ namespace swiftlet::cli {
 
 namespace {
 
-// Outputs of the flight graph that must come out identical.
+// Outputs of the flight graph that must come out identical (the detections where the mission has them).
 const std::vector<std::string> kCompared{"/estimate", "/rate_command", "/motor_command", "/reference", "/mission_status"};
+const std::vector<std::string> kComparedIfRecorded{"/detection", "/gap_pose"};
 
 class DiscardMotors final : public drivers::MotorSink {
  public:
@@ -36,6 +40,26 @@ class DiscardMotors final : public drivers::MotorSink {
 };
 
 using Topics = std::map<std::string, std::vector<const mcap::Message*>>;
+
+// /camera (foxglove.RawImage, as the detector tasks record the frames they take).
+bool decode_frames(const Topics& topics, const std::string& log_path, std::vector<tasks::RecordedFrame>& out) {
+  const auto it = topics.find("/camera");
+  if (it == topics.end()) return true;
+  out.reserve(it->second.size());
+  for (size_t i = 0; i < it->second.size(); ++i) {
+    const mcap::Message& m = *it->second[i];
+    tasks::RecordedFrame r;
+    r.log_time_ns = static_cast<int64_t>(m.log_time_ns);
+    std::string err;
+    const auto j = nlohmann::json::parse(m.data, nullptr, false);
+    if (j.is_discarded() || !codec::ImageCodec::decode(j, r.frame, r.pixels, err)) {
+      bad_input(log_path + ": message " + std::to_string(i) + " on /camera: " + (j.is_discarded() ? "not valid JSON" : err));
+      return false;
+    }
+    out.push_back(std::move(r));
+  }
+  return true;
+}
 
 Topics by_topic(const mcap::LogContents& log) {
   std::map<uint16_t, std::string> names;
@@ -115,12 +139,21 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
     for (const auto& e : errors) std::cerr << "swiftlet: error: " << e << "\n";
     return kExitBadInput;
   }
-  std::vector<Recorded<msg::ImuSample>> imu;
-  std::vector<Recorded<msg::PoseMeasurement>> pose;
-  if (!decode_topic(topics, "/imu", log_path, imu) || !decode_topic(topics, "/pose", log_path, pose)) {
+  tasks::ReplaySourceTask::Streams streams;
+  if (!decode_topic(topics, "/imu", log_path, streams.imu) || !decode_topic(topics, "/pose", log_path, streams.pose) ||
+      !decode_topic(topics, "/range", log_path, streams.range) || !decode_frames(topics, log_path, streams.frames)) {
     return kExitBadInput;
   }
-  if (imu.empty()) return bad_input(log_path + ": no /imu messages to replay");
+  if (streams.imu.empty()) return bad_input(log_path + ": no /imu messages to replay");
+  // What the mission's flight graph reads beyond IMU and pose must be in the log.
+  const tasks::MissionNeeds needs = cfg.kit->needs != nullptr ? cfg.kit->needs(cfg) : tasks::MissionNeeds{};
+  const bool camera = needs.tag_detector || needs.gap_detector;
+  if (camera && streams.frames.empty()) {
+    return bad_input(log_path + ": mission '" + cfg.mission + "' needs the camera's frames, and the log has no /camera");
+  }
+  if (needs.rangefinder && streams.range.empty()) {
+    return bad_input(log_path + ": mission '" + cfg.mission + "' needs range samples, and the log has no /range");
+  }
   int64_t end_ns = 0;
   for (const auto& m : log.messages) end_ns = std::max(end_ns, static_cast<int64_t>(m.log_time_ns));
 
@@ -137,11 +170,19 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
 
   Channel<msg::ImuSample> imu_ch("replay->sensor_io.imu", 64);
   Channel<msg::PoseMeasurement> pose_ch("replay->sensor_io.pose", 16);
+  Channel<msg::RangeSample> range_ch("replay->sensor_io.range", 32);
   drivers::ChannelImuSource imu_source(imu_ch);
   drivers::ChannelPoseSource pose_source(pose_ch);
+  drivers::ChannelRangeSource range_source(range_ch);
+  std::unique_ptr<FramePool> frames;
+  if (camera) frames = std::make_unique<FramePool>(cfg.vehicle.camera.width_px, cfg.vehicle.camera.height_px);
   DiscardMotors motors;
-  tasks::ReplaySourceTask source(std::move(imu), std::move(pose), imu_ch, pose_ch);
-  tasks::FlightGraph flight(cfg, tasks::FlightGraph::Bindings{imu_source, pose_source, motors}, &recorder);
+  tasks::ReplaySourceTask source(std::move(streams),
+                                 {imu_ch, pose_ch, needs.rangefinder ? &range_ch : nullptr, frames.get()});
+  tasks::FlightGraph::Bindings bindings{imu_source, pose_source, motors};
+  bindings.frames = frames.get();
+  bindings.range = needs.rangefinder ? &range_source : nullptr;
+  tasks::FlightGraph flight(cfg, bindings, &recorder);
   tasks::RecorderTask recorder_task(recorder);
 
   VirtualClock clock;
@@ -163,7 +204,11 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   nlohmann::ordered_json diff = nlohmann::ordered_json::object();
   bool identical = true;
   double worst = 0.0;
-  for (const auto& topic : kCompared) {
+  std::vector<std::string> compared = kCompared;
+  for (const auto& topic : kComparedIfRecorded) {
+    if (topics.count(topic) != 0) compared.push_back(topic);
+  }
+  for (const auto& topic : compared) {
     const auto a = topics.find(topic);
     const auto b = replayed_topics.find(topic);
     const size_t na = a == topics.end() ? 0 : a->second.size();
@@ -205,6 +250,7 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   std::vector<const ChannelBase*> channels = flight.channels();
   channels.push_back(&imu_ch);
   channels.push_back(&pose_ch);
+  if (needs.rangefinder) channels.push_back(&range_ch);
   for (const auto* c : recorder.channels()) channels.push_back(c);
   if (!write_json(out_dir + "/summary.json", make_summary(info, metrics, runtime, latencies, channels))) {
     return bad_input(out_dir + "/summary.json: cannot write");

@@ -42,10 +42,6 @@ int run_sim(const SimArgs& args) {
     recorder = std::make_unique<Recorder>();
     std::string err;
     if (!recorder->open(args.out_dir + "/log.mcap", err)) return bad_input(err);
-    // First message: the resolved configuration, so `swiftlet replay` needs nothing but the log.
-    nlohmann::json config = sim::sim_config_to_json(cfg);
-    config["seed"] = args.seed;
-    recorder->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
   }
 
   // Declared before the runtime, so they outlive it.
@@ -66,6 +62,13 @@ int run_sim(const SimArgs& args) {
   };
 
   sim::SimGraph graph(cfg, args.seed, recorder.get());
+  if (recorder) {
+    // The configuration the flight graph runs with (as the world completed it), so `swiftlet
+    // replay` needs nothing but the log.
+    nlohmann::json config = sim::sim_config_to_json(graph.config());
+    config["seed"] = args.seed;
+    recorder->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
+  }
   spdlog::info("sim {} seed {} vehicle {} ({} runtime{})", cfg.mission(), args.seed, cfg.vehicle().name,
                args.realtime ? "real-time" : "lockstep", args.record ? ", recording" : "");
   spdlog::debug("{}", graph.describe());

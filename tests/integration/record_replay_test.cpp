@@ -64,6 +64,26 @@ TEST(RecordReplay, RecordedHoverReplaysToIdenticalOutputs) {
   EXPECT_TRUE(read_json(out / "summary.json")["success"].get<bool>());
 }
 
+// Camera mode: the forward fisheye's frames are recorded where they enter the gap detector, and
+// the replay feeds them back: the gap poses and everything downstream come out bit-identical.
+TEST(RecordReplay, RecordedGapCameraFlightReplaysItsFramesToIdenticalOutputs) {
+  const auto dir = fresh_dir("rec_gap");
+  const RunResult sim = run_swiftlet("sim gap --seed 5 --set duration_s=2.5 --record --out " + dir.string());
+  ASSERT_EQ(sim.exit_code, 1) << sim.output;  // the time limit ends it before the traverse
+  const auto summary = read_json(dir / "summary.json");
+  ASSERT_GT(summary["channels"]["record:/camera"]["pushed"].get<int>(), 60);
+  EXPECT_EQ(summary["channels"]["record:/camera"]["dropped"].get<int>(), 0);
+  const auto out = fresh_dir("replay_gap");
+  const RunResult replay = run_swiftlet("replay " + (dir / "log.mcap").string() + " --out " + out.string());
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  const auto diff = read_json(out / "replay_diff.json");
+  ASSERT_TRUE(diff.contains("/gap_pose")) << diff.dump();
+  EXPECT_GT(diff["/gap_pose"]["compared"].get<int>(), 30);
+  for (const auto& [topic, d] : diff.items()) EXPECT_TRUE(d["identical"].get<bool>()) << topic << ": " << d.dump();
+  fs::remove_all(dir);
+  fs::remove_all(out);
+}
+
 TEST(RecordReplay, ChangedParametersAreCaughtByTheDiff) {
   // The replay must be able to fail: edit the recorded configuration and the outputs change.
   const auto dir = fresh_dir("rec_edit");
