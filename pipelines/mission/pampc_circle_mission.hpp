@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
-#include "pipelines/mission/mode_clock.hpp"
+#include "pipelines/mission/track_phases.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -58,7 +58,7 @@ class PampcCircleMission final : public Mission {
  public:
   explicit PampcCircleMission(const PampcCircleParams& params);
   Output step(const Inputs& in, int64_t t_ns) override;
-  msg::MissionMode mode() const { return clock_.mode(); }
+  msg::MissionMode mode() const { return phases_.mode(); }
   // The reference in Track, τ seconds after the laps began.
   Eigen::Vector3d circle_W(double tau_s) const;
   double phi(double tau_s) const;  // its angle about the point of interest, unwrapped
@@ -69,10 +69,7 @@ class PampcCircleMission final : public Mission {
 
   PampcCircleParams params_;
   RestToRestProfile profile_;
-  ModeClock clock_;
-  IdleGate idle_;
-  bool done_ = false;
-  bool final_hover_ = false;
+  TrackPhases phases_;
   double phi0_rad_ = 0.0;  // angle of the start point about the point of interest
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   msg::ReferenceSegment ref_;

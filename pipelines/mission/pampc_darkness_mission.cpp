@@ -85,8 +85,7 @@ const Eigen::Vector3d& PampcDarknessMission::spot_for(const Eigen::Vector3d& p_W
 
 PampcDarknessMission::Output PampcDarknessMission::step(const Inputs& in, int64_t t_ns) {
   const msg::StateEstimate& x = in.estimate;
-  clock_.begin_step();
-  const double t_mode = clock_.in_mode_s(t_ns);
+  const TrackPhaseTimes times{params_.idle_s, params_.takeoff_time_s, params_.settle_s, params_.final_hover_s};
   // No heading in the air (B.5.2): the perception objective turns the vehicle. The segment's yaw
   // (the current one) only matters to the position-controller fallback, which ignores heading_free.
   const auto look_at_spot = [&](msg::ReferenceSegment seg, const Eigen::Vector3d& ahead_W) {
@@ -96,43 +95,31 @@ PampcDarknessMission::Output PampcDarknessMission::step(const Inputs& in, int64_
     seg.yaw0_rad = seg.yaw1_rad = yaw_of(x.q_WB);
     return seg;
   };
-  switch (clock_.mode()) {
-    case msg::MissionMode::Idle:
-      ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (idle_.passed(x, t_ns, params_.idle_s)) {
-        yaw_ = yaw_of(x.q_WB);
-        ref_ = min_jerk_segment(x.p_WB, track_W(0.0), params_.takeoff_time_s, yaw_, t_ns);
-        clock_.enter(msg::MissionMode::Takeoff, t_ns);
-      }
+  switch (phases_.advance(x, t_ns, times)) {
+    case TrackPhases::Began::Takeoff:
+      yaw_ = yaw_of(x.q_WB);
+      ref_ = min_jerk_segment(x.p_WB, track_W(0.0), params_.takeoff_time_s, yaw_, t_ns);
       break;
-    case msg::MissionMode::Takeoff:
-      if (t_mode >= params_.takeoff_time_s) clock_.enter(msg::MissionMode::Hover, t_ns);
-      break;
-    case msg::MissionMode::Hover:
-      if (final_hover_) {
-        done_ = done_ || t_mode >= params_.final_hover_s;
-      } else if (t_mode >= params_.settle_s) {
-        clock_.enter(msg::MissionMode::Track, t_ns);
-      }
-      break;
-    default:
+    case TrackPhases::Began::SettleHover:
+      break;  // the hover below holds the track's start
+    case TrackPhases::Began::Nothing:
+      if (phases_.idle()) ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
       break;
   }
-  if (clock_.mode() == msg::MissionMode::Track) {
-    const double tau = clock_.in_mode_s(t_ns);
+  if (phases_.tracking()) {
+    const double tau = phases_.track_time_s(t_ns);
     if (tau >= profile_.duration_s()) {
-      final_hover_ = true;
-      clock_.enter(msg::MissionMode::Hover, t_ns);
+      phases_.finish_track(t_ns);
     } else {
       ref_ = look_at_spot(fit_quintic_segment([&](double s) { return track_W(tau + s); }, t_ns, params_.window_s),
                           track_W(tau + params_.lookahead_s));
     }
   }
-  if (clock_.mode() == msg::MissionMode::Hover) {
-    const Eigen::Vector3d p = final_hover_ ? track_W(profile_.duration_s()) : track_W(0.0);
+  if (phases_.hovering()) {
+    const Eigen::Vector3d p = phases_.final_hover() ? track_W(profile_.duration_s()) : track_W(0.0);
     ref_ = look_at_spot(hold_segment(p, yaw_, t_ns, true), p);
   }
-  return clock_.output(ref_, done_);
+  return phases_.output(ref_);
 }
 
 }  // namespace swiftlet::mission

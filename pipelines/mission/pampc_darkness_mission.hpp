@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "pipelines/mission/mission.hpp"
-#include "pipelines/mission/mode_clock.hpp"
+#include "pipelines/mission/track_phases.hpp"
 #include "pipelines/mission/reference_building.hpp"
 
 namespace swiftlet::mission {
@@ -96,7 +96,7 @@ class PampcDarknessMission final : public Mission {
  public:
   explicit PampcDarknessMission(const PampcDarknessParams& params);
   Output step(const Inputs& in, int64_t t_ns) override;
-  msg::MissionMode mode() const { return clock_.mode(); }
+  msg::MissionMode mode() const { return phases_.mode(); }
   const RoundedRectangle& track() const { return track_; }
   const RestToRestProfile& profile() const { return profile_; }
   Eigen::Vector3d track_W(double tau_s) const { return track_.position(profile_.arc_m(tau_s)); }
@@ -107,10 +107,7 @@ class PampcDarknessMission final : public Mission {
   PampcDarknessParams params_;
   RoundedRectangle track_;
   RestToRestProfile profile_;
-  ModeClock clock_;
-  IdleGate idle_;
-  bool done_ = false;
-  bool final_hover_ = false;
+  TrackPhases phases_;
   double yaw_ = 0.0;  // for the position-controller fallback: the heading at take-off
   msg::ReferenceSegment ref_;
 };
