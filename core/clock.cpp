@@ -19,4 +19,11 @@ int64_t thread_cpu_now_ns() {
   return static_cast<int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
+namespace {
+std::atomic<int64_t> g_latency_excluded_ns{0};
+}  // namespace
+
+int64_t latency_clock_now_ns() { return monotonic_now_ns() - g_latency_excluded_ns.load(std::memory_order_relaxed); }
+void exclude_from_latency_clock(int64_t ns) { g_latency_excluded_ns.fetch_add(ns, std::memory_order_relaxed); }
+
 }  // namespace swiftlet

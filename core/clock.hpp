@@ -12,6 +12,14 @@ int64_t monotonic_now_ns();
 // CPU time consumed by the calling thread: what a step costs, excluding preemption.
 int64_t thread_cpu_now_ns();
 
+// The clock pipeline latencies (imu_to_motor, ...) and the samples' wall_ns stamps run on:
+// monotonic time minus the time the lockstep runtime spent inside the simulated world's tasks
+// (rendering a camera frame between sensor_io and the rate loop is not flight latency: onboard
+// the world does not run in the flight graph's thread). In the real-time runtime nothing is
+// excluded and it is monotonic time.
+int64_t latency_clock_now_ns();
+void exclude_from_latency_clock(int64_t ns);
+
 class Clock {
  public:
   virtual ~Clock() = default;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "core/param_loader.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace swiftlet {
 
@@ -18,6 +20,35 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, size_t i, 
   set_path(node[parts[i]], parts, i + 1, value);
 }
 
+// yaml-cpp keeps the first of two equal keys in a mapping and ignores the second: an edit that
+// "did nothing". Every mapping is checked, with both lines in the message.
+bool check_duplicate_keys(const YAML::Node& node, const std::string& path, std::string& error) {
+  if (node.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      const auto [it, fresh] = first_line.emplace(key, kv.first.Mark().line + 1);
+      if (!fresh) {
+        error = path + ": line " + std::to_string(kv.first.Mark().line + 1) + ": key '" + key +
+                "' appears twice in the same mapping (first on line " + std::to_string(it->second) + ")";
+        return false;
+      }
+      if (!check_duplicate_keys(kv.second, path, error)) return false;
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      if (!check_duplicate_keys(item, path, error)) return false;
+    }
+  }
+  return true;
+}
+
+std::string trimmed(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
 }  // namespace
 
 bool apply_override(YAML::Node root, const std::string& assignment, ParamOrigins& origins, std::string& error) {
@@ -26,8 +57,13 @@ bool apply_override(YAML::Node root, const std::string& assignment, ParamOrigins
     error = "--set " + assignment + ": expected key=value";
     return false;
   }
-  const std::string key = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
+  // "k = 5" is k=5; a key with a space inside is no key.
+  const std::string key = trimmed(assignment.substr(0, eq));
+  const std::string text = trimmed(assignment.substr(eq + 1));
+  if (key.find_first_of(" \t") != std::string::npos) {
+    error = "--set " + assignment + ": a key has no spaces";
+    return false;
+  }
   std::vector<std::string> parts;
   size_t start = 0;
   while (true) {
@@ -57,6 +93,11 @@ bool apply_override(YAML::Node root, const std::string& assignment, ParamOrigins
 }
 
 bool load_yaml_file(const std::string& path, YAML::Node& out, std::string& error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = path + ": is a directory, expected a YAML file";
+    return false;
+  }
   std::ifstream in(path);
   if (!in) {
     error = path + ": cannot open file";
@@ -67,7 +108,11 @@ bool load_yaml_file(const std::string& path, YAML::Node& out, std::string& error
   } catch (const YAML::Exception& e) {
     error = path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg;
     return false;
+  } catch (const std::exception& e) {
+    error = path + ": cannot read (" + e.what() + ")";
+    return false;
   }
+  if (!check_duplicate_keys(out, path, error)) return false;
   if (out.IsNull()) out = YAML::Node(YAML::NodeType::Map);
   if (!out.IsMap()) {
     error = path + ": expected a mapping at the top level";

@@ -298,6 +298,67 @@ class ParamJsonWriter {
   nlohmann::json& out_;
 };
 
+// Every parameter with its value, range and doc (for `swiftlet params`): one JSON object per
+// key, {"key", "value", "min", "max", "choices", "doc", "unit"}.
+class ParamLister {
+ public:
+  explicit ParamLister(std::vector<nlohmann::ordered_json>& out, std::string prefix = "")
+      : out_(out), prefix_(std::move(prefix)) {}
+  template <class T>
+  void num(const char* key, const T& member, double lo, double hi, const char* doc) {
+    nlohmann::ordered_json value;
+    if constexpr (std::is_arithmetic_v<T>) {
+      value = member;
+    } else {
+      value = nlohmann::ordered_json::array();
+      for (int i = 0; i < static_cast<int>(std::size(member)); ++i) value.push_back(member[i]);
+    }
+    add(key, std::move(value), doc, {{"min", lo}, {"max", hi}});
+  }
+  void flag(const char* key, const bool& member, const char* doc) { add(key, member, doc, {}); }
+  void text(const char* key, const std::string& member, const char* doc) { add(key, member, doc, {}); }
+  template <class E>
+  void choice(const char* key, const E& member, std::initializer_list<std::pair<const char*, E>> choices, const char* doc) {
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    std::string current;
+    for (const auto& [name, value] : choices) {
+      names.push_back(name);
+      if (value == member) current = name;
+    }
+    add(key, current, doc, {{"choices", names}});
+  }
+  template <class P>
+  void section(const char* key, P& sub) {
+    ParamLister child(out_, prefix_ + key + ".");
+    sub.visit(child);
+  }
+  // The unit of a parameter as its doc ends (", m/s") — the convention of every Params struct.
+  static std::string unit_of(const std::string& doc) {
+    const auto comma = doc.rfind(", ");
+    if (comma == std::string::npos || doc.size() - comma - 2 > 16) return "";
+    return doc.substr(comma + 2);
+  }
+
+ private:
+  void add(const char* key, nlohmann::ordered_json value, const char* doc, nlohmann::ordered_json extra) {
+    nlohmann::ordered_json e{{"key", prefix_ + key}, {"value", std::move(value)}};
+    for (auto& [k, v] : extra.items()) e[k] = v;
+    e["doc"] = doc;
+    e["unit"] = unit_of(doc);
+    out_.push_back(std::move(e));
+  }
+  std::vector<nlohmann::ordered_json>& out_;
+  std::string prefix_;
+};
+
+template <class P>
+std::vector<nlohmann::ordered_json> list_params(P& params) {
+  std::vector<nlohmann::ordered_json> out;
+  ParamLister lister(out);
+  params.visit(lister);
+  return out;
+}
+
 template <class P>
 nlohmann::json params_to_json(P& params) {
   nlohmann::json j;

@@ -43,6 +43,7 @@ class ParamsBox {
   void visit(YamlParamReader& v) { impl_->visit(v); }
   void visit(ParamPrinter& v) { impl_->visit(v); }
   void visit(ParamJsonWriter& v) { impl_->visit(v); }
+  void visit(ParamLister& v) { impl_->visit(v); }
   void valid(ParamReport& report) const { impl_->valid(report); }
 
  private:
@@ -53,6 +54,7 @@ class ParamsBox {
     virtual void visit(YamlParamReader& v) = 0;
     virtual void visit(ParamPrinter& v) = 0;
     virtual void visit(ParamJsonWriter& v) = 0;
+    virtual void visit(ParamLister& v) = 0;
     virtual void valid(ParamReport& report) const = 0;
   };
   template <class P>
@@ -63,6 +65,7 @@ class ParamsBox {
     void visit(YamlParamReader& v) override { value.visit(v); }
     void visit(ParamPrinter& v) override { value.visit(v); }
     void visit(ParamJsonWriter& v) override { value.visit(v); }
+    void visit(ParamLister& v) override { value.visit(v); }
     void valid(ParamReport& report) const override {
       if constexpr (requires { value.valid(report); }) value.valid(report);
     }

@@ -48,9 +48,10 @@ inline void continue_trace(msg::Header& h, const msg::Header& cause) {
   h.wall_ns = cause.wall_ns;
 }
 
-// Latency from a sample's entry into the graph (its wall_ns, stamped by sensor_io) to now.
+// Latency from a sample's entry into the graph (its wall_ns, stamped by sensor_io) to now, on
+// the latency clock (core/clock.hpp).
 inline void record_latency(Histogram& h, const msg::Header& cause) {
-  if (cause.wall_ns > 0) h.record(monotonic_now_ns() - cause.wall_ns);
+  if (cause.wall_ns > 0) h.record(latency_clock_now_ns() - cause.wall_ns);
 }
 
 }  // namespace swiftlet

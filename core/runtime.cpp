@@ -89,12 +89,26 @@ LockstepRuntime::LockstepRuntime(VirtualClock& clock, int64_t base_tick_ns)
 // Execution time in lockstep is wall time around the step (a vDSO clock read, ~25 ns; the
 // trace's slices use the same stamps). Wall time includes preemption by other processes on a
 // shared machine, which is not the task's cost: a step over budget counts as an overrun only if
-// the whole tick also used more CPU time than that budget (thread CPU time is read once per tick
-// rather than per task: it is a system call costing ~1 µs here).
+// it also used more CPU time than that budget. Thread CPU time is a system call (~0.2-1 µs here),
+// so it is read around the steps that are costly or rare anyway — the simulated world's and those
+// slower than the base tick — and the 1 kHz flight tasks are judged against what the tick's CPU
+// time leaves after those. The world's time is also taken off the latency clock (clock.hpp).
 int64_t LockstepRuntime::run_entry(Entry& e, int64_t t_ns) {
+  const TaskSpec& spec = e.task->spec();
+  const auto* p = std::get_if<Periodic>(&spec.trigger);
+  const bool own_cpu = spec.world || p == nullptr || p->period_ns > base_tick_ns();
+  const int64_t c0 = own_cpu ? thread_cpu_now_ns() : 0;
   const int64_t w0 = monotonic_now_ns();
-  const int64_t exec = execute(e, t_ns, w0, 0) - w0;
-  const int64_t budget = budget_of(e.task->spec());
+  const int64_t w1 = execute(e, t_ns, w0, 0);
+  const int64_t exec = w1 - w0;
+  if (spec.world) exclude_from_latency_clock(exec);
+  const int64_t budget = budget_of(spec);
+  if (own_cpu) {
+    const int64_t cpu = thread_cpu_now_ns() - c0;
+    tick_measured_cpu_ns_ += cpu;
+    if (budget > 0 && exec > budget && cpu > budget) ++e.stats.overruns;
+    return 0;
+  }
   return budget > 0 && exec > budget ? budget : 0;
 }
 
@@ -109,6 +123,7 @@ int64_t LockstepRuntime::run_until(int64_t t_end_ns, const std::atomic<bool>& st
     const int64_t t = next_tick_ns_;
     clock_.set(t);
     over.clear();
+    tick_measured_cpu_ns_ = 0;
     const int64_t cpu0 = thread_cpu_now_ns();
     auto run = [&](Entry& e) {
       if (const int64_t budget = run_entry(e, t)) over.emplace_back(&e, budget);
@@ -128,7 +143,7 @@ int64_t LockstepRuntime::run_until(int64_t t_end_ns, const std::atomic<bool>& st
       if (!any) break;
     }
     if (!over.empty()) {
-      const int64_t tick_cpu = thread_cpu_now_ns() - cpu0;
+      const int64_t tick_cpu = thread_cpu_now_ns() - cpu0 - tick_measured_cpu_ns_;
       for (auto& [e, budget] : over) {
         if (tick_cpu > budget) ++e->stats.overruns;
       }

@@ -70,6 +70,7 @@ class LockstepRuntime final : public RuntimeBase {
   int64_t run_entry(Entry& e, int64_t t_ns);
   VirtualClock& clock_;
   int64_t next_tick_ns_ = 0;
+  int64_t tick_measured_cpu_ns_ = 0;  // CPU time of the steps measured on their own, this tick
 };
 
 // Thread-per-task runtime: SCHED_FIFO at each task's priority, mlockall, CPU affinity and

@@ -27,6 +27,10 @@ struct TaskSpec {
   int priority = 0;        // higher runs first (lockstep) / SCHED_FIFO priority (real time)
   int cpu = -1;            // CPU affinity in the real-time runtime; -1 = any
   int64_t budget_ns = 0;   // execution-time budget; 0 = the period
+  // Part of the simulated world (plant, sensor models, scorer), not of the flight graph: reported
+  // apart (summary "sim_tasks"), and in lockstep its time is neither flight latency nor charged
+  // to the flight tasks' overrun checks.
+  bool world = false;
 };
 
 // What a task sees of time. now_ns is the runtime clock (virtual or monotonic since start).

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/sim_config.hpp"
 
+#include <filesystem>
+
 #include "core/param_loader.hpp"
 #include "sim/missions/sim_kit.hpp"
 #include "tasks/mission_kit.hpp"
@@ -12,6 +14,31 @@ nlohmann::json sim_config_to_json(const SimConfig& cfg) {
   return {{"mission", cfg.mission()}, {"config", params_to_json(copy)}, {"vehicle", params_to_json(copy.flight.vehicle)}};
 }
 
+namespace {
+
+// The missions whose flight or world reads `section` (for the message when another mission's
+// key is given).
+std::string readers_of(const std::string& section) {
+  std::string list;
+  const auto add = [&](const char* name) {
+    if (list.find(name) == std::string::npos) list += (list.empty() ? "" : ", ") + std::string(name);
+  };
+  for (const tasks::MissionKit* k : tasks::mission_kits()) {
+    if (section == k->section) add(k->name);
+    for (const char* s : k->sections) {
+      if (section == s) add(k->name);
+    }
+  }
+  for (const SimKit* k : sim_kits()) {
+    for (const char* s : k->sections) {
+      if (section == s) add(k->name);
+    }
+  }
+  return list;
+}
+
+}  // namespace
+
 bool load_sim_config(const std::string& config_dir, const std::string& mission, const std::string& config_file,
                      const std::vector<std::string>& sets, SimConfig& out, std::vector<std::string>& errors) {
   const tasks::MissionKit* kit = tasks::find_mission_kit(mission);
@@ -21,6 +48,7 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
   }
   out = SimConfig{};
   out.flight = tasks::FlightConfig::for_mission(*kit);
+  out.world_sections = find_sim_kit(mission)->sections;
   const std::string mission_file = config_file.empty() ? config_dir + "/missions/" + mission + ".yaml" : config_file;
   YAML::Node root;
   std::string err;
@@ -29,6 +57,17 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
     return false;
   }
   ParamOrigins origins{mission_file, {}};
+  // A mission file names its mission: a copy of another mission's file, or an empty one, is not
+  // silently flown with this mission's defaults.
+  const YAML::Node named = static_cast<const YAML::Node&>(root)["mission"];
+  if (!named) {
+    errors.push_back(mission_file + ": key 'mission': missing (a mission file names its mission: 'mission: " + mission +
+                     "')");
+  } else if (!named.IsScalar() || named.Scalar() != mission) {
+    errors.push_back(mission_file + ": key 'mission': this is a '" + (named.IsScalar() ? named.Scalar() : "?") +
+                     "' configuration, not '" + mission + "'");
+  }
+  root.remove("mission");
   std::vector<std::string> vehicle_sets;
   for (const auto& s : sets) {
     if (s.rfind("vehicle.", 0) == 0) {
@@ -37,8 +76,26 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
       errors.push_back(err);
     }
   }
+  // Another mission's sections are named as such (the reader would only say "unknown key").
+  const nlohmann::json known = params_to_json(out);
+  std::vector<std::string> foreign;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    const std::string readers = known.contains(key) ? "" : readers_of(key);
+    if (readers.empty()) continue;
+    std::string origin = origins.where(key);
+    for (const auto& [path, set] : origins.overrides) {
+      if (path.rfind(key + ".", 0) == 0) origin = set;  // the --set that made the section
+    }
+    errors.push_back(origin + ": key '" + key + "': mission '" + mission + "' does not read it (" +
+                     readers + " does)");
+    foreign.push_back(key);
+  }
+  for (const auto& key : foreign) root.remove(key);
   read_params(root, origins, out, errors);
-  tasks::prepare_flight_config(out.flight, config_dir + "/missions", origins, errors);
+  // A relative data file (track.file) is relative to the configuration file that names it.
+  const std::string base_dir = std::filesystem::path(mission_file).parent_path().string();
+  tasks::prepare_flight_config(out.flight, base_dir.empty() ? "." : base_dir, origins, errors);
 
   const std::string vehicle_path = config_dir + "/vehicles/" + out.flight.vehicle_file + ".yaml";
   YAML::Node vroot;

@@ -6,7 +6,9 @@
 // the vehicle file). Parsed once, all errors collected, before anything runs.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -60,6 +62,7 @@ struct SimConfig {
   RenderParams render;
   LandingSimParams landing_sim;
   FaultParams fault;
+  std::span<const char* const> world_sections;  // the sim kit's (SimKit::sections)
 
   const std::string& mission() const { return flight.mission; }
   const msg::VehicleDescription& vehicle() const { return flight.vehicle; }
@@ -71,15 +74,21 @@ struct SimConfig {
     v.section("plant", plant);
     v.section("imu", imu);
     v.section("pose_sensor", pose);
-    v.section("platform", platform);
-    v.section("pad", pad);
-    v.section("ground", ground);
-    v.section("rangefinder", rangefinder);
-    v.section("render", render);
-    v.section("landing_sim", landing_sim);
-    v.section("fault", fault);
+    if (reads("platform")) v.section("platform", platform);
+    if (reads("pad")) v.section("pad", pad);
+    if (reads("ground")) v.section("ground", ground);
+    if (reads("rangefinder")) v.section("rangefinder", rangefinder);
+    if (reads("render")) v.section("render", render);
+    if (reads("landing_sim")) v.section("landing_sim", landing_sim);
+    if (reads("fault")) v.section("fault", fault);
   }
   void valid(const ParamReport& report) const { flight.valid(report); }
+  bool reads(const char* section) const {
+    for (const char* s : world_sections) {
+      if (std::string_view(s) == section) return true;
+    }
+    return false;
+  }
 };
 
 // The resolved configuration as JSON (exact doubles): recordings carry it on "/config" so a

@@ -15,6 +15,14 @@ FlightConfig FlightConfig::for_mission(const MissionKit& kit) {
 
 const char* FlightConfig::mission_section() const { return kit->section; }
 
+bool FlightConfig::reads(const char* section) const {
+  if (kit == nullptr) return false;
+  for (const char* s : kit->sections) {
+    if (std::string_view(s) == section) return true;
+  }
+  return false;
+}
+
 void FlightConfig::valid(const ParamReport& report) const {
   if (perception.mode == PerceptionParams::Mode::Camera && (kit == nullptr || !kit->camera_perception)) {
     report("perception.mode", "'camera' is the gap mission's (gap detection from the fisheye); mission '" + mission +

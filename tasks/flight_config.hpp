@@ -85,14 +85,16 @@ struct FlightConfig {
     v.section("mpc", mpc);
     v.section("rate_controller", rate_controller);
     if (!mission_params.empty()) v.section(mission_section(), mission_params);
-    v.section("tag_detector", tag_detector);
-    v.section("tag_pose", tag_pose);  // in sim, the simulated pad sets it (sim/missions/landing.cpp)
-    v.section("gap_detector", gap_detector);
-    v.section("gap_pose", gap_pose);
-    v.section("gap", gap);
+    if (reads("tag_detector")) v.section("tag_detector", tag_detector);
+    if (reads("tag_pose")) v.section("tag_pose", tag_pose);  // in sim, the simulated pad sets it
+    if (reads("gap_detector")) v.section("gap_detector", gap_detector);
+    if (reads("gap_pose")) v.section("gap_pose", gap_pose);
+    if (reads("gap")) v.section("gap", gap);
     v.section("perception", perception);
   }
   void valid(const ParamReport& report) const;
+  // Whether the mission reads this optional section (MissionKit::sections).
+  bool reads(const char* section) const;
 
  private:
   const char* mission_section() const;

@@ -6,6 +6,7 @@
 // (sim/missions/), which the flight build never sees.
 #pragma once
 #include <memory>
+#include <span>
 #include <string>
 
 #include "core/param_loader.hpp"
@@ -33,6 +34,9 @@ struct MissionKit {
   bool camera_perception = false;     // accepts perception.mode=camera
   // Reads the data files the parameters name; `report(key, what)` with top-level keys.
   void (*prepare)(FlightConfig& cfg, const std::string& base_dir, const ParamReport& report) = nullptr;
+  // The detector sections it reads beyond the common ones ("gap", "gap_detector", "gap_pose",
+  // "tag_detector", "tag_pose"); another mission's keys are errors, not silently ignored.
+  std::span<const char* const> sections = {};
 };
 
 // The common case: a mission whose state machine is built from its parameter section alone.

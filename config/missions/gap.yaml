@@ -5,6 +5,7 @@
 # the IMU; during approach and traverse nothing else; the 30 Hz VIO-like pose stands for the
 # down-looking sensors of take-off, hover and recovery. --set perception.mode=oracle: the VIO-like
 # pose all along. Vary the gap with --set gap.roll_deg=R --set gap.pitch_deg=P.
+mission: gap
 vehicle_file: gap_830g
 duration_s: 30.0
 perception:

@@ -1,5 +1,6 @@
 # `swiftlet sim hover`: take off, hold a waypoint, land. Noisy IMU and a 30 Hz VIO-like pose
 # with 20 ms latency feed the EKF; the position controller and the 1 kHz body-rate LQR fly.
+mission: hover
 vehicle_file: foldable_580g
 duration_s: 40.0
 hover:

@@ -3,6 +3,7 @@
 # candidates, F.2.4), descend matching its motion and stop the motors on the rangefinder (F.2.6).
 # The sim renders the 752×480 down camera at 20 Hz with the real libapriltag detector in the loop.
 # Vary the platform with --set platform.path=line|circle|figure8 --set platform.speed_mps=1..4.2.
+mission: landing
 vehicle_file: landing_1kg
 duration_s: 90.0
 landing:

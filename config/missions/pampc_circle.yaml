@@ -4,6 +4,7 @@
 # otherwise poor of texture: the VIO tracks the boxes (and the take-off pad) or degrades.
 # Vary the speed with --set circle.speed_mps=V (1..3); the perception-unaware baseline is
 # --set mpc.perception_weight=0.
+mission: pampc_circle
 vehicle_file: pampc_420g
 duration_s: 30.0
 controller:

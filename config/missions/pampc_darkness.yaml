@@ -4,6 +4,7 @@
 # spot nearer the reference ahead, so the perception-aware MPC turns the vehicle to keep it in
 # view, first one spot, then the one behind the wall. Out of view for lost_after_s, VIO is lost.
 # Baseline: --set mpc.perception_weight=0 (the heading then stays where it was).
+mission: pampc_darkness
 vehicle_file: pampc_420g
 duration_s: 40.0
 controller:

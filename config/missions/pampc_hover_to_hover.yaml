@@ -3,6 +3,7 @@
 # floor, in the image centre from p2 and 26° above it from p1 (45°-down camera): pitching forward
 # to accelerate pushes them out at the top, so the perception-aware MPC pitches less and climbs
 # instead. Baseline: --set mpc.perception_weight=0.
+mission: pampc_hover_to_hover
 vehicle_file: pampc_420g
 duration_s: 20.0
 controller:

@@ -2,6 +2,7 @@
 # UZH-FPV flight (indoor_forward_5, up to 4.7 m/s; tests/data/trajectory_uzhfpv), tracked by
 # the MPC with the perception cost off (issue 04: position RMS <= 0.15 m). The trajectory is
 # translated so its start sits take-off height above the start point; its heading is kept.
+mission: track
 vehicle_file: pampc_420g
 duration_s: 40.0
 controller:

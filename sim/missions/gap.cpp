@@ -56,9 +56,12 @@ class GapWorld final : public MissionWorld {
 
 namespace kits {
 extern const SimKit gap;
-const SimKit gap{"gap", [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
+constexpr const char* kGapSections[] = {"ground", "render"};
+const SimKit gap{"gap",
+                 [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
                    return std::make_unique<GapWorld>(cfg, seed);
-                 }};
+                 },
+                 kGapSections};
 }  // namespace kits
 
 }  // namespace swiftlet::sim

@@ -74,9 +74,12 @@ class LandingWorld final : public MissionWorld {
 
 namespace kits {
 extern const SimKit landing;
-const SimKit landing{"landing", [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
+constexpr const char* kLandingSections[] = {"platform", "pad", "ground", "rangefinder", "render", "landing_sim", "fault"};
+const SimKit landing{"landing",
+                     [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
                        return std::make_unique<LandingWorld>(cfg, seed);
-                     }};
+                     },
+                     kLandingSections};
 }  // namespace kits
 
 }  // namespace swiftlet::sim

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct SimKit {
   // `cfg` is the run's configuration, owned by the sim graph; a world may fill in what the world
   // defines for the flight graph (the pad's tags) and keep a reference.
   std::unique_ptr<MissionWorld> (*make)(SimConfig& cfg, uint64_t seed);
+  // The world's sections it reads beyond plant, imu and pose_sensor ("platform", "pad",
+  // "landing_sim", "rangefinder", "fault", "ground", "render").
+  std::span<const char* const> sections = {};
 };
 
 const std::vector<const SimKit*>& sim_kits();

@@ -2,6 +2,7 @@
 #include "sim/scorers/gap_scorer_task.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/msg/reference_sampling.hpp"
 
@@ -105,17 +106,26 @@ nlohmann::ordered_json GapScorerTask::metrics() const {
           {"collided", monitor_.collided()},
           {"passed", monitor_.passed()},
           {"recovered", recovered_},
-          {"detection_rate", detection_rate()},
+          {"detection_rate", detection_rate()},  // approach_detections / approach_frames
+          {"approach_frames", approach_frames()},
+          {"approach_detections", approach_detections_},
           {"pose_err_m_mean", scored_detections_ > 0 ? nlohmann::ordered_json(pose_err_sum_m_ / scored_detections_)
                                                       : nlohmann::ordered_json(nullptr)}};
 }
 
-nlohmann::ordered_json GapScorerTask::detection_rate() const {
-  if (camera_rate_hz_ <= 0.0 || approach_from_ns_ < 0) return nullptr;
+// Frames the camera delivered during the approach (GapApproach up to the traverse), where the
+// detections count: the gap_detector block counts every frame of the flight instead.
+int64_t GapScorerTask::approach_frames() const {
+  if (camera_rate_hz_ <= 0.0 || approach_from_ns_ < 0) return 0;
   const int64_t to = approach_to_ns_ >= 0 ? approach_to_ns_ : approach_from_ns_;
-  const double frames = ns_to_s(to - approach_from_ns_) * camera_rate_hz_;
-  return frames >= 1.0 ? nlohmann::ordered_json(std::min(1.0, static_cast<double>(approach_detections_) / frames))
-                       : nlohmann::ordered_json(nullptr);
+  return std::llround(ns_to_s(to - approach_from_ns_) * camera_rate_hz_);
+}
+
+nlohmann::ordered_json GapScorerTask::detection_rate() const {
+  const int64_t frames = approach_frames();
+  return frames >= 1 ? nlohmann::ordered_json(
+                           std::min(1.0, static_cast<double>(approach_detections_) / static_cast<double>(frames)))
+                     : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace swiftlet::sim

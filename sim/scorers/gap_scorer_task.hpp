@@ -42,7 +42,8 @@ class GapScorerTask final : public ScorerTask {
 
  private:
   nlohmann::ordered_json detection_rate() const;
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
+  int64_t approach_frames() const;
+  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
   Inputs in_;
   msg::GapDescription gap_;
   sim::GapCollisionMonitor monitor_;

@@ -13,9 +13,10 @@ std::string HoverScorerTask::failure_reason() const {
 nlohmann::ordered_json HoverScorerTask::metrics() const {
   return {{"pos_err_rms_m", score_.pos_err_rms()},
           {"pos_err_max_m", score_.max_err},
-          {"hover_samples", score_.hover_samples},
+          {"scored_samples", score_.scored_samples},
           {"scored_mode", msg::to_string(scored_mode_)},
           {"speed_max_mps", score_.max_speed},
+          {"finished", score_.finished},
           {"landed", score_.landed},
           {"crashed", score_.crashed}};
 }
@@ -36,22 +37,23 @@ void HoverScorerTask::step(const Tick& tick) {
     if (status_.mode == scored_mode_) {
       const double err = (truth.p_WB - msg::sample(reference_.current(), truth.header.stamp_ns).p_W).norm();
       score_.max_speed = std::max(score_.max_speed, truth.v_WB.norm());
-      ++score_.hover_samples;
+      ++score_.scored_samples;
       score_.sum_sq_err += err * err;
       score_.max_err = std::max(score_.max_err, err);
     }
   }
   reference_.finish();
 
-  if (status_.done && !score_.landed) {
-    score_.landed = true;
-    score_.landed_ns = tick.now_ns;
+  if (status_.done && !score_.finished) {
+    score_.finished = true;
+    score_.landed = status_.mode == msg::MissionMode::Landed;
+    score_.finished_ns = tick.now_ns;
   }
-  // Half a second on the ground after motors-off so the summary sees the vehicle at rest.
-  if (score_.landed && tick.now_ns - score_.landed_ns >= kNsPerS / 2) stop_.store(true);
+  // Half a second after the end (on the ground: after motors-off) so the summary sees it at rest.
+  if (score_.finished && tick.now_ns - score_.finished_ns >= kNsPerS / 2) stop_.store(true);
   if (score_.crashed) stop_.store(true);
-  if (tick.now_ns >= time_limit_ns_ && !score_.landed && score_.failure_reason.empty()) {
-    score_.failure_reason = "time limit reached before landing";
+  if (tick.now_ns >= time_limit_ns_ && !score_.finished && score_.failure_reason.empty()) {
+    score_.failure_reason = "time limit reached before the mission finished";
     stop_.store(true);
   }
 }

@@ -19,15 +19,16 @@
 namespace swiftlet::sim {
 
 struct HoverScore {
-  uint64_t hover_samples = 0;
+  uint64_t scored_samples = 0;  // truth samples (1 kHz) taken while in the scored mode
   double sum_sq_err = 0.0;
   double max_err = 0.0;
   double max_speed = 0.0;  // true speed while scored
-  bool landed = false;
+  bool finished = false;  // the mission reported done (in the air for track)
+  bool landed = false;    // ... and done on the ground (Landed)
   bool crashed = false;
   std::string failure_reason;
-  int64_t landed_ns = -1;
-  double pos_err_rms() const { return hover_samples ? std::sqrt(sum_sq_err / static_cast<double>(hover_samples)) : 0.0; }
+  int64_t finished_ns = -1;
+  double pos_err_rms() const { return scored_samples ? std::sqrt(sum_sq_err / static_cast<double>(scored_samples)) : 0.0; }
 };
 
 class HoverScorerTask final : public ScorerTask {
@@ -43,12 +44,12 @@ class HoverScorerTask final : public ScorerTask {
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   const HoverScore& score() const { return score_; }
-  bool success() const override { return score_.landed && !score_.crashed; }
+  bool success() const override { return score_.finished && !score_.crashed; }
   std::string failure_reason() const override;
   nlohmann::ordered_json metrics() const override;
 
  private:
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
+  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
   Inputs in_;
   int64_t time_limit_ns_;
   std::atomic<bool>& stop_;

@@ -2,6 +2,7 @@
 #include "sim/scorers/landing_scorer_task.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace swiftlet::sim {
 
@@ -14,7 +15,8 @@ std::string LandingScorerTask::failure_reason() const {
 
 nlohmann::ordered_json LandingScorerTask::metrics() const {
   const sim::PlatformParams& p = platform_.params();
-  const double expected = tracking_s_ * camera_rate_hz_;
+  // Whole frames, so the fraction is a ratio of two counts (both reported).
+  const int64_t expected = std::llround(ns_to_s(tracking_ns_) * camera_rate_hz_);
   return {{"platform_path", sim::to_string(p.path)},
           {"platform_speed_mps", p.speed_mps},
           {"platform_start_W", {p.start_W.x(), p.start_W.y()}},  // after the seeded jitter
@@ -23,7 +25,10 @@ nlohmann::ordered_json LandingScorerTask::metrics() const {
           {"touchdown_err_m", touchdown_err_m_},
           {"time_to_land_s", landed_ && takeoff_ns_ >= 0 ? ns_to_s(landed_ns_ - takeoff_ns_) : -1.0},
           {"detection_dropout_frac",
-           expected > 0.0 ? std::clamp(1.0 - static_cast<double>(tracking_detections_) / expected, 0.0, 1.0) : 1.0},
+           expected > 0 ? std::clamp(1.0 - static_cast<double>(tracking_detections_) / static_cast<double>(expected), 0.0, 1.0)
+                        : 1.0},
+          {"tracking_frames", expected},
+          {"tracking_detections", tracking_detections_},
           {"crashed", crashed_},
           {"frames_blacked_out", sensors_ != nullptr ? sensors_->frames_blacked_out() : 0}};
 }
@@ -33,7 +38,7 @@ void LandingScorerTask::step(const Tick& tick) {
   while (in_.status.pop(st)) status_ = st;
   const bool tracking = status_.mode == msg::MissionMode::Track || status_.mode == msg::MissionMode::Land;
   if (takeoff_ns_ < 0 && status_.mode == msg::MissionMode::Takeoff) takeoff_ns_ = tick.now_ns;
-  if (tracking && last_ns_ >= 0) tracking_s_ += ns_to_s(tick.now_ns - last_ns_);
+  if (tracking && last_ns_ >= 0) tracking_ns_ += tick.now_ns - last_ns_;
   last_ns_ = tick.now_ns;
   msg::TargetDetection d;
   while (in_.detections.pop(d)) {

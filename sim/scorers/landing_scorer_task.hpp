@@ -40,7 +40,7 @@ class LandingScorerTask final : public ScorerTask {
   void observe_blackout(const sim::SimLandingSensorsTask* sensors) { sensors_ = sensors; }
 
  private:
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0};
+  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
   Inputs in_;
   const sim::PlatformPath& platform_;
   double camera_rate_hz_;
@@ -54,7 +54,7 @@ class LandingScorerTask final : public ScorerTask {
   int64_t landed_ns_ = -1;
   int64_t takeoff_ns_ = -1;
   double touchdown_err_m_ = -1.0;
-  double tracking_s_ = 0.0;       // time in Track or Land
+  int64_t tracking_ns_ = 0;       // time in Track or Land
   uint64_t tracking_detections_ = 0;
   int64_t last_ns_ = -1;
   const sim::SimLandingSensorsTask* sensors_ = nullptr;

@@ -100,6 +100,7 @@ nlohmann::ordered_json PampcScorerTask::metrics() const {
   m["poi_visible_frac"] = frac(s.poi_visible, s.poi_samples);
   m["poi_center_err_px_rms"] =  // over the visible samples; null if it never was
       s.poi_visible > 0 ? nlohmann::ordered_json(rms(s.sum_sq_center_px, s.poi_visible)) : null;
+  m["image_size_px"] = {setup_.camera.width_px, setup_.camera.height_px};  // the error's scale
   m["pos_err_rms_m"] = rms(s.sum_sq_err, s.samples);
   if (mpc_ != nullptr && mpc_->stats().solve_ns.count() > 0) {
     m["solve_us_p50"] = ns_to_us(mpc_->stats().solve_ns.quantile(0.5));

@@ -1,6 +1,6 @@
 # The `swiftlet` executable and its commands: the one place where the flight graph, the drivers
 # and (with SWIFTLET_SIM) the simulator meet.
-set(CLI_SOURCES cli.cpp detect_command.cpp replay_command.cpp report_command.cpp summary.cpp)
+set(CLI_SOURCES cli.cpp detect_command.cpp missions_command.cpp replay_command.cpp report_command.cpp summary.cpp)
 if(SWIFTLET_SIM)
   list(APPEND CLI_SOURCES sim_command.cpp)
 endif()
@@ -10,7 +10,18 @@ if(SWIFTLET_SIM)
   target_link_libraries(swiftlet_cli PUBLIC swiftlet_sim)
   target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_WITH_SIM=1)
 endif()
-target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+# --version: the project version and, in a git checkout, the commit it was configured at.
+set(SWIFTLET_VERSION_TEXT "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE _git_rev OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_git_rev)
+    set(SWIFTLET_VERSION_TEXT "${PROJECT_VERSION} (${_git_rev})")
+  endif()
+endif()
+target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_VERSION="${SWIFTLET_VERSION_TEXT}"
+                           SWIFTLET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            SWIFTLET_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 add_executable(swiftlet main.cpp)
 target_link_libraries(swiftlet PRIVATE swiftlet_cli swiftlet_warnings)

@@ -14,6 +14,9 @@
 #ifndef SWIFTLET_CONFIG_DIR
 #define SWIFTLET_CONFIG_DIR "config"
 #endif
+#ifndef SWIFTLET_VERSION
+#define SWIFTLET_VERSION "unknown"
+#endif
 #ifndef SWIFTLET_TOOLS_DIR
 #define SWIFTLET_TOOLS_DIR "tools"
 #endif
@@ -37,6 +40,8 @@ std::string tools_dir() {
 
 int swiftlet_main(int argc, char** argv) {
   CLI::App app{"swiftlet — onboard autonomy executive for agile, vision-based quadrotors"};
+  app.set_version_flag("--version", std::string("swiftlet ") + SWIFTLET_VERSION);
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.require_subcommand(1);
   app.fallthrough();  // global options (--log-level) may follow the subcommand
   std::string log_level = "info";
@@ -61,6 +66,15 @@ int swiftlet_main(int argc, char** argv) {
   replay_cmd->add_option("--out", replay_out, "output directory (summary.json, replay_diff.json, log.mcap)");
   std::vector<std::string> replay_sets;
   replay_cmd->add_option("--set", replay_sets, "override a recorded parameter: key.path=value")->allow_extra_args(false);
+
+  bool missions_json = false;
+  CLI::App* missions_cmd = app.add_subcommand("missions", "list the missions (config/missions/NAME.yaml)");
+  missions_cmd->add_flag("--json", missions_json, "as a JSON array");
+  std::string params_mission;
+  bool params_json = false;
+  CLI::App* params_cmd = app.add_subcommand("params", "every key a mission reads: value, default, range, unit, doc");
+  params_cmd->add_option("mission", params_mission, "mission name ('swiftlet missions')")->required();
+  params_cmd->add_flag("--json", params_json, "as a JSON array of {key, value, default, min, max, doc, unit}");
 
   std::string report_dir;
   CLI::App* report_cmd = app.add_subcommand("report", "plot a run: DIR/report/*.png");
@@ -105,6 +119,8 @@ int swiftlet_main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "swiftlet: error: " << e.what() << "\n" << "run 'swiftlet --help' for usage\n";
     return kExitBadInput;
@@ -119,6 +135,8 @@ int swiftlet_main(int argc, char** argv) {
 #endif
     if (replay_cmd->parsed()) rc = run_replay(replay_log, replay_out, replay_sets);
     if (report_cmd->parsed()) rc = run_report(report_dir);
+    if (missions_cmd->parsed()) rc = run_missions(missions_json);
+    if (params_cmd->parsed()) rc = run_params(params_mission, params_json);
     if (detect_tag_cmd->parsed()) rc = run_detect_tag(detect_tag);
     if (detect_gap_cmd->parsed()) rc = run_detect_gap(detect_gap);
   } catch (const std::exception& e) {

@@ -27,6 +27,8 @@ int run_sim(const SimArgs& args);
 // `sets` override recorded parameters (to try a change against recorded data).
 int run_replay(const std::string& log_path, const std::string& out_dir, const std::vector<std::string>& sets);
 int run_report(const std::string& dir);
+int run_missions(bool json);
+int run_params(const std::string& mission, bool json);
 
 // `swiftlet detect tag`: options left empty keep the flight defaults (TagDetectorParams).
 struct DetectTagArgs {

@@ -157,9 +157,8 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   int64_t end_ns = 0;
   for (const auto& m : log.messages) end_ns = std::max(end_ns, static_cast<int64_t>(m.log_time_ns));
 
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) return bad_input("--out " + out_dir + ": cannot create directory (" + ec.message() + ")");
+  std::string dir_error;
+  if (!prepare_run_dir(out_dir, log_path, dir_error)) return bad_input(dir_error);
   Recorder recorder;
   std::string err;
   if (!recorder.open(out_dir + "/log.mcap", err)) return bad_input(err);
@@ -215,10 +214,12 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
     const size_t nb = b == replayed_topics.end() ? 0 : b->second.size();
     const size_t n = std::min(na, nb);
     double d = 0.0;
-    int64_t first_mismatch = -1;
+    nlohmann::ordered_json first_mismatch = nullptr;
     for (size_t i = 0; i < n; ++i) {
       const double di = max_abs_diff(nlohmann::json::parse(a->second[i]->data), nlohmann::json::parse(b->second[i]->data));
-      if (di > 0.0 && first_mismatch < 0) first_mismatch = static_cast<int64_t>(i);
+      if (di > 0.0 && first_mismatch.is_null()) {
+        first_mismatch = {{"message", i}, {"log_time_ns", a->second[i]->log_time_ns}};
+      }
       d = std::max(d, di);
     }
     // The replay stops at the last recorded message; the recording may hold a few outputs more
@@ -227,8 +228,15 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
     const bool same = counts_ok && d == 0.0;
     identical = identical && same;
     worst = std::max(worst, d);
-    diff[topic] = {{"recorded", na}, {"replayed", nb}, {"compared", n}, {"max_abs_diff", std::isfinite(d) ? d : -1.0},
-                   {"first_mismatch", first_mismatch < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(first_mismatch)},
+    // max_abs_diff over the numeric fields; null with shapes_differ when a message's fields or
+    // non-numeric values differ (no number measures that). first_mismatch: the recorded message's
+    // index on the topic and its log time.
+    diff[topic] = {{"recorded", na},
+                   {"replayed", nb},
+                   {"compared", n},
+                   {"max_abs_diff", std::isfinite(d) ? nlohmann::ordered_json(d) : nlohmann::ordered_json(nullptr)},
+                   {"shapes_differ", !std::isfinite(d)},
+                   {"first_mismatch", first_mismatch},
                    {"identical", same}};
   }
   write_json(out_dir + "/replay_diff.json", diff);
@@ -242,7 +250,7 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   info.wall_time_s = wall_s;
   info.runtime = "lockstep";
   const nlohmann::ordered_json metrics{{"identical", identical},
-                                       {"max_abs_diff", std::isfinite(worst) ? worst : -1.0},
+                                       {"max_abs_diff", std::isfinite(worst) ? nlohmann::ordered_json(worst) : nlohmann::ordered_json(nullptr)},
                                        {"topics", diff}};
   const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
                                                           {"imu_to_estimate", &flight.imu_to_estimate_ns},

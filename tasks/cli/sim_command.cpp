@@ -28,9 +28,8 @@ int run_sim(const SimArgs& args) {
     for (const auto& e : errors) std::cerr << "swiftlet: error: " << e << "\n";
     return kExitBadInput;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(args.out_dir, ec);
-  if (ec) return bad_input("--out " + args.out_dir + ": cannot create directory (" + ec.message() + ")");
+  std::string dir_error;
+  if (!prepare_run_dir(args.out_dir, "", dir_error)) return bad_input(dir_error);
   {
     std::ofstream params(args.out_dir + "/params.txt");
     for (const auto& line : print_params(cfg)) params << line << "\n";

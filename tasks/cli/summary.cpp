@@ -2,6 +2,7 @@
 #include "tasks/cli/summary.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <variant>
 
@@ -51,7 +52,10 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
   j["runtime"] = info.runtime;
   j["realtime_scheduling"] = info.realtime_scheduling;
   j["metrics"] = metrics;
+  // The flight graph's tasks, and apart from them the simulated world's (plant, sensor models,
+  // scorer): those are the simulator's cost, not the flight stack's.
   nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
+  nlohmann::ordered_json sim_tasks = nlohmann::ordered_json::object();
   for (const auto& e : runtime.entries()) {
     const TaskSpec& spec = e.task->spec();
     nlohmann::ordered_json t;
@@ -66,9 +70,10 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
     t["missed"] = e.stats.missed;
     t["exec_us"] = histogram_us(e.stats.exec_ns);
     t["lateness_us"] = histogram_us(e.stats.lateness_ns);
-    tasks[spec.name] = t;
+    (spec.world ? sim_tasks : tasks)[spec.name] = t;
   }
   j["tasks"] = tasks;
+  if (!sim_tasks.empty()) j["sim_tasks"] = sim_tasks;
   nlohmann::ordered_json lat = nlohmann::ordered_json::object();
   for (const auto& [name, h] : latencies) lat[name] = histogram_us(*h);
   j["latency_us"] = lat;
@@ -76,6 +81,27 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
   for (const auto* c : channels) ch[c->name()] = {{"pushed", c->pushed()}, {"dropped", c->dropped()}};
   j["channels"] = ch;
   return j;
+}
+
+bool prepare_run_dir(const std::string& dir, const std::string& keep, std::string& error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    error = "--out " + dir + ": cannot create directory (" + ec.message() + ")";
+    return false;
+  }
+  static const char* const kOutputs[] = {"summary.json", "histograms.json", "params.txt",   "log.mcap",
+                                         "trace.json",   "replay_diff.json", "trajectory.csv", "report"};
+  for (const char* name : kOutputs) {
+    const fs::path p = fs::path(dir) / name;
+    if (!keep.empty() && fs::exists(p, ec) && fs::equivalent(p, keep, ec)) {
+      error = "--out " + dir + ": holds " + keep + ", which this run would overwrite: choose another folder";
+      return false;
+    }
+  }
+  for (const char* name : kOutputs) fs::remove_all(fs::path(dir) / name, ec);
+  return true;
 }
 
 bool write_json(const std::string& path, const nlohmann::ordered_json& j) {

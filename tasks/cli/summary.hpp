@@ -34,6 +34,12 @@ nlohmann::ordered_json make_histograms(const RuntimeBase& runtime, const std::ma
 nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered_json& metrics, const RuntimeBase& runtime,
                             const std::map<std::string, const Histogram*>& latencies,
                             const std::vector<const ChannelBase*>& channels);
+// The output folder of a run, fresh: created if needed, and the files a previous run wrote there
+// (summary.json, histograms.json, params.txt, log.mcap, trace.json, replay_diff.json,
+// trajectory.csv, report/) removed first, so nothing stale is read as this run's. `keep` (the
+// log being replayed) must not be among them. False with a message.
+bool prepare_run_dir(const std::string& dir, const std::string& keep, std::string& error);
+
 // Writes `j` to path; false on I/O failure.
 bool write_json(const std::string& path, const nlohmann::ordered_json& j);
 

@@ -7,6 +7,8 @@
 
 namespace swiftlet::tasks::kits {
 
+constexpr const char* kSections[] = {"gap", "gap_detector", "gap_pose"};
+
 extern const MissionKit gap;
 const MissionKit gap{
     .name = "gap",
@@ -20,6 +22,7 @@ const MissionKit gap{
       return MissionNeeds{.gap_detector = cfg.perception.mode == PerceptionParams::Mode::Camera};
     },
     .camera_perception = true,
+    .sections = kSections,
 };
 
 }  // namespace swiftlet::tasks::kits

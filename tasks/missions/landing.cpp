@@ -6,6 +6,8 @@
 
 namespace swiftlet::tasks::kits {
 
+constexpr const char* kSections[] = {"tag_detector", "tag_pose"};
+
 extern const MissionKit landing;
 const MissionKit landing{
     .name = "landing",
@@ -14,6 +16,7 @@ const MissionKit landing{
     .make_params = params_of<mission::LandingMissionParams>,
     .make = mission_from_params<mission::LandingMission, mission::LandingMissionParams>,
     .needs = [](const FlightConfig&) { return MissionNeeds{.tag_detector = true, .rangefinder = true}; },
+    .sections = kSections,
 };
 
 }  // namespace swiftlet::tasks::kits

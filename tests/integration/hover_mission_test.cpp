@@ -26,15 +26,17 @@ TEST(HoverMission, FliesWithNoisySensorsWithinTarget) {
   EXPECT_LE(rms, 0.05);
   EXPECT_GT(rms, 0.0);  // noisy sensors: a perfect zero would mean the metric is not measured
   EXPECT_GE(max, rms);
-  EXPECT_GT(s["metrics"]["hover_samples"].get<int>(), 9000);  // ≥ 9 s of the 10 s hold at 1 kHz
+  EXPECT_GT(s["metrics"]["scored_samples"].get<int>(), 9000);  // ≥ 9 s of the 10 s hold at 1 kHz
+  EXPECT_TRUE(s["metrics"]["landed"].get<bool>());
   EXPECT_GT(s["sim_time_s"].get<double>(), 15.0);
-  EXPECT_GE(s["realtime_factor"].get<double>(), 1.0);  // ≥ 10 on an idle machine; CI may be shared
+  EXPECT_GT(s["realtime_factor"].get<double>(), 0.0);  // measured, not a target (tests/bench holds those)
+  RecordProperty("realtime_factor", std::to_string(s["realtime_factor"].get<double>()));
 
   // Task table: every task ran at its rate, and the 1 kHz rate loop never overran in lockstep.
   const double sim_time = s["sim_time_s"];
   const auto& tasks = s["tasks"];
   for (const auto& [name, period_us] : {std::pair{"rate_loop", 1000.0}, {"ekf", 4000.0}, {"controller", 10000.0},
-                                        {"mission", 20000.0}, {"plant", 1000.0}, {"sensor_io", 1000.0}}) {
+                                        {"mission", 20000.0}, {"sensor_io", 1000.0}}) {
     ASSERT_TRUE(tasks.contains(name)) << name;
     EXPECT_EQ(tasks[name]["period_us"].get<double>(), period_us) << name;
     const double expected_runs = sim_time * 1e6 / period_us;
@@ -42,6 +44,11 @@ TEST(HoverMission, FliesWithNoisySensorsWithinTarget) {
     EXPECT_GT(tasks[name]["exec_us"]["p50"].get<double>(), 0.0) << name;
   }
   EXPECT_EQ(tasks["rate_loop"]["overruns"].get<int>(), 0);
+  // The simulated world is reported apart from the flight tasks.
+  EXPECT_FALSE(tasks.contains("plant"));
+  EXPECT_FALSE(tasks.contains("scorer"));
+  ASSERT_TRUE(s["sim_tasks"].contains("plant"));
+  EXPECT_NEAR(s["sim_tasks"]["plant"]["runs"].get<double>(), sim_time * 1e3, 2.0);
   EXPECT_GT(s["latency_us"]["imu_to_motor"]["count"].get<int>(), 1000);
   for (const auto& [name, ch] : s["channels"].items()) {
     EXPECT_EQ(ch["dropped"].get<int>(), 0) << name;

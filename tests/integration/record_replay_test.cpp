@@ -84,6 +84,25 @@ TEST(RecordReplay, RecordedGapCameraFlightReplaysItsFramesToIdenticalOutputs) {
   fs::remove_all(out);
 }
 
+// A run's folder holds only that run's outputs: a recorded gap flight's log does not survive a
+// later hover run into the same folder (the report would draw the old flight), and a replay
+// cannot overwrite the log it reads.
+TEST(RecordReplay, ARunLeavesNoStaleOutputsOfThePreviousOne) {
+  const auto dir = fresh_dir("stale");
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --trace --out " + dir.string()).exit_code, 0);
+  ASSERT_TRUE(fs::exists(dir / "log.mcap"));
+  ASSERT_EQ(run_swiftlet(kShortHover + "--out " + dir.string()).exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir / "log.mcap"));
+  EXPECT_FALSE(fs::exists(dir / "trace.json"));
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  ASSERT_EQ(run_swiftlet(kShortHover + "--record --out " + dir.string()).exit_code, 0);
+  const RunResult r = run_swiftlet("replay " + (dir / "log.mcap").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("which this run would overwrite"));
+  EXPECT_TRUE(fs::exists(dir / "log.mcap"));
+  fs::remove_all(dir);
+}
+
 TEST(RecordReplay, ChangedParametersAreCaughtByTheDiff) {
   // The replay must be able to fail: edit the recorded configuration and the outputs change.
   const auto dir = fresh_dir("rec_edit");
@@ -94,6 +113,10 @@ TEST(RecordReplay, ChangedParametersAreCaughtByTheDiff) {
   ASSERT_EQ(r.exit_code, 1) << r.output;
   const auto diff = read_json(out / "replay_diff.json");
   EXPECT_FALSE(diff["/rate_command"]["identical"].get<bool>());
+  // Where it first differs: the recorded message's index and log time; by how much, as a number.
+  EXPECT_TRUE(diff["/rate_command"]["first_mismatch"].contains("log_time_ns")) << diff["/rate_command"].dump();
+  EXPECT_GT(diff["/rate_command"]["max_abs_diff"].get<double>(), 0.0);
+  EXPECT_FALSE(diff["/rate_command"]["shapes_differ"].get<bool>());
   // Replay is open loop: the recorded sensors do not react to the new gains, so the EKF agrees.
   EXPECT_TRUE(diff["/estimate"]["identical"].get<bool>());
 }

@@ -19,6 +19,8 @@ TEST(TrackUzhFpv, PampcTracksTheRealFpvFlight) {
   EXPECT_TRUE(s["success"].get<bool>());
   const auto& m = s["metrics"];
   EXPECT_EQ(m["scored_mode"].get<std::string>(), "Track");
+  EXPECT_TRUE(m["finished"].get<bool>());
+  EXPECT_FALSE(m["landed"].get<bool>());  // the track mission ends hovering in the air
   EXPECT_GT(m["speed_max_mps"].get<double>(), 4.0);  // the aggressive part of the flight is in
   EXPECT_LE(m["pos_err_rms_m"].get<double>(), 0.15);
   EXPECT_EQ(s["mpc"]["failures"].get<int>(), 0);

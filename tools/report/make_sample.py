@@ -239,7 +239,7 @@ def main():
                "failure_reason": "crashed at t=11.4 s" if args.failed else None, "sim_time_s": sim_time_s,
                "wall_time_s": 1.4, "realtime_factor": sim_time_s / 1.4, "runtime": "lockstep",
                "realtime_scheduling": False,
-               "metrics": {"pos_err_rms_m": 0.014, "pos_err_max_m": 0.025, "hover_samples": 10000,
+               "metrics": {"pos_err_rms_m": 0.014, "pos_err_max_m": 0.025, "scored_samples": 10000,
                            "landed": not args.failed, "crashed": args.failed},
                "tasks": summary_tasks,
                "latency_us": {k: {"count": sum(v["count"]), "p50": v["p50"], "p99": v["p99"], "max": v["max"]}

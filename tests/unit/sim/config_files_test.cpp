@@ -2,7 +2,10 @@
 // Every mission file in config/ loads without errors with the vehicle it names, and what it
 // loads is what the file says (a key silently ignored would show here).
 #include <algorithm>
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -71,6 +74,68 @@ TEST(ConfigFiles, ErrorsAreAllCollected) {
   EXPECT_TRUE(mentioned("--set hover.nope=1: key 'hover.nope': unknown key"));
   EXPECT_TRUE(mentioned("--set ekf.max_delay_s=abc: key 'ekf.max_delay_s': expected a number"));
   EXPECT_TRUE(mentioned("--set vehicle.typo=3: key 'typo': unknown key"));
+}
+
+// Strict configuration (a mistake is an error naming file, key and what was expected).
+class StrictConfig : public ::testing::Test {
+ protected:
+  std::filesystem::path dir_ = std::filesystem::temp_directory_path() / ("swiftlet_strict_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::vector<std::string> errors_of(const std::string& mission, const std::string& file,
+                                     const std::vector<std::string>& sets = {}) {
+    SimConfig cfg;
+    std::vector<std::string> errors;
+    EXPECT_FALSE(load_sim_config(kConfigDir, mission, file, sets, cfg, errors));
+    return errors;
+  }
+  static bool has(const std::vector<std::string>& errors, const std::string& what) {
+    return std::any_of(errors.begin(), errors.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
+  }
+};
+
+TEST_F(StrictConfig, DuplicateKeyIsAnErrorWithBothLines) {
+  const auto f = write("dup.yaml", "mission: hover\nvehicle_file: foldable_580g\nhover:\n  hover_time_s: 2\n  hover_time_s: 9\n");
+  const auto e = errors_of("hover", f);
+  EXPECT_TRUE(has(e, "line 5: key 'hover_time_s' appears twice in the same mapping (first on line 4)")) << e[0];
+}
+
+TEST_F(StrictConfig, AnotherMissionsKeyIsNamedAsSuch) {
+  const auto e = errors_of("hover", "", {"gap.roll_deg=45"});
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(has(e, "--set gap.roll_deg=45: key 'gap': mission 'hover' does not read it (gap does)")) << e[0];
+  EXPECT_TRUE(has(errors_of("gap", "", {"fault.detection_gap_s=2"}), "(landing does)"));
+}
+
+TEST_F(StrictConfig, EmptyOrOtherMissionsFileIsRefused) {
+  EXPECT_TRUE(has(errors_of("hover", write("empty.yaml", "")), "key 'mission': missing"));
+  const auto copy = write("hover_copy.yaml", "mission: hover\nvehicle_file: foldable_580g\n");
+  EXPECT_TRUE(has(errors_of("gap", copy), "key 'mission': this is a 'hover' configuration, not 'gap'"));
+  EXPECT_TRUE(has(errors_of("hover", dir_.string()), "is a directory, expected a YAML file"));
+}
+
+TEST_F(StrictConfig, SetTrimsSpacesAroundKeyAndValue) {
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(load_sim_config(kConfigDir, "hover", "", {"hover.hover_time_s = 2.5 "}, cfg, errors)) << errors[0];
+  EXPECT_EQ(cfg.flight.mission_as<mission::HoverMissionParams>().hover_time_s, 2.5);
+  EXPECT_TRUE(has(errors_of("hover", "", {"hover.hover time_s=2"}), "a key has no spaces"));
+}
+
+TEST_F(StrictConfig, RelativeTrackFileIsRelativeToTheConfigFile) {
+  // A copy of the trajectory beside a copy of track.yaml: found there, not in config/missions/.
+  std::filesystem::copy_file(std::string(SWIFTLET_DATA_DIR) + "/trajectory_uzhfpv/indoor_forward_5_snapdragon_with_gt.txt",
+                             dir_ / "flight.txt");
+  const auto f = write("my_track.yaml", "mission: track\nvehicle_file: pampc_420g\ncontroller: {type: pampc}\n"
+                                        "track: {file: flight.txt, start_s: 1.0, track_s: 5.0}\n");
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(load_sim_config(kConfigDir, "track", f, {}, cfg, errors)) << errors[0];
 }
 
 }  // namespace
