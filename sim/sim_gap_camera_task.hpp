@@ -27,7 +27,7 @@ class SimGapCameraTask final : public Task {
   uint64_t frames_rendered() const { return rendered_; }
 
  private:
-  TaskSpec spec_{"sim_camera", Periodic{kNsPerMs, 0}, 90, -1, 0, true};
+  TaskSpec spec_{.name = "sim_camera", .trigger = Periodic{kNsPerMs, 0}, .priority = 90, .world = true};
   const Scene& scene_;
   CameraRenderer& camera_;
   Channel<msg::StateEstimate>& truth_in_;

@@ -48,7 +48,7 @@ class SimLandingSensorsTask final : public Task {
   uint64_t frames_blacked_out() const { return blacked_out_; }
 
  private:
-  TaskSpec spec_{"sim_sensors", Periodic{10 * kNsPerMs, 0}, 90, -1, 0, true};
+  TaskSpec spec_{.name = "sim_sensors", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 90, .world = true};
   World world_;
   Channels ch_;
   int64_t camera_period_ns_;

@@ -35,7 +35,7 @@ class SimVehicleTask final : public Task {
   void record_to(Recorder::Topic<msg::StateEstimate>* truth) { rec_truth_ = truth; }
 
  private:
-  TaskSpec spec_{"plant", Periodic{kNsPerMs, 0}, 99, -1, 0, true};
+  TaskSpec spec_{.name = "plant", .trigger = Periodic{kNsPerMs, 0}, .priority = 99, .world = true};
   QuadrotorPlant& plant_;
   ImuModel& imu_;
   PoseSensor& pose_;

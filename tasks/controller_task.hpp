@@ -30,7 +30,7 @@ class ControllerTask final : public Task {
   void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { out_.record_to(topic); }
 
  private:
-  TaskSpec spec_{"controller", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
+  TaskSpec spec_{.name = "controller", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 70};
   control::PositionControllerParams params_;
   Inputs in_;
   RateCommandOutput out_;

@@ -35,7 +35,7 @@ class EkfTask final : public Task {
   uint64_t vio_poses_dropped() const { return vio_dropped_; }
 
  private:
-  TaskSpec spec_{"ekf", Periodic{4 * kNsPerMs, 0}, 80, -1, 0};
+  TaskSpec spec_{.name = "ekf", .trigger = Periodic{4 * kNsPerMs, 0}, .priority = 80};
   estimation::Ekf& ekf_;
   Inputs in_;
   Publisher<msg::StateEstimate> out_;

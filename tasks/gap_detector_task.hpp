@@ -45,7 +45,7 @@ class GapDetectorTask final : public Task {
   }
 
  private:
-  TaskSpec spec_{"gap_detector", OnData{}, 30, -1, 0};
+  TaskSpec spec_{.name = "gap_detector", .trigger = OnData{}, .priority = 30};
   perception::GapDetector& detector_;
   perception::GapPose pose_;
   FrameInput frames_;

@@ -42,7 +42,7 @@ class MissionTask final : public Task {
   }
 
  private:
-  TaskSpec spec_{"mission", Periodic{20 * kNsPerMs, 0}, 50, -1, 0};
+  TaskSpec spec_{.name = "mission", .trigger = Periodic{20 * kNsPerMs, 0}, .priority = 50};
   mission::Mission& mission_;
   Channel<msg::StateEstimate>& estimate_in_;
   Publisher<msg::ReferenceSegment> reference_out_;

@@ -47,7 +47,7 @@ class MpcTask final : public Task {
   // Stage references, point of interest and heading for a horizon starting at t_ns; then prepare.
   bool prepare_for(int64_t t_ns, const control::pampc::StateVec& x0_pred);
 
-  TaskSpec spec_{"mpc", Periodic{10 * kNsPerMs, 0}, 70, -1, 0};
+  TaskSpec spec_{.name = "mpc", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 70};
   control::pampc::PampcRti& mpc_;
   control::PositionControllerParams fallback_;
   int64_t deadline_ns_;

@@ -30,7 +30,7 @@ class RateLoopTask final : public Task {
   void record_to(Recorder::Topic<msg::MotorCommand>* topic) { rec_ = topic; }
 
  private:
-  TaskSpec spec_{"rate_loop", Periodic{kNsPerMs, 0}, 90, -1, 0};
+  TaskSpec spec_{.name = "rate_loop", .trigger = Periodic{kNsPerMs, 0}, .priority = 90};
   control::RateController& controller_;
   Inputs in_;
   drivers::MotorSink& motors_;

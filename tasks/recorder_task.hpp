@@ -22,7 +22,7 @@ class RecorderTask final : public Task {
   }
 
  private:
-  TaskSpec spec_{"recorder", Periodic{20 * kNsPerMs, 0}, 1, -1, 0};
+  TaskSpec spec_{.name = "recorder", .trigger = Periodic{20 * kNsPerMs, 0}, .priority = 1};
   Recorder& recorder_;
   int64_t flush_period_ns_;
   int64_t last_flush_ns_ = 0;

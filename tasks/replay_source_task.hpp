@@ -58,7 +58,7 @@ class ReplaySourceTask final : public Task {
   static void release(const std::vector<Recorded<T>>& v, size_t& next, const Tick& tick, Push push) {
     for (; next < v.size() && v[next].log_time_ns <= tick.now_ns; ++next) push(v[next].msg);
   }
-  TaskSpec spec_{"replay_source", Periodic{kNsPerMs, 0}, 99, -1, 0};
+  TaskSpec spec_{.name = "replay_source", .trigger = Periodic{kNsPerMs, 0}, .priority = 99};
   Streams in_;
   Outputs out_;
   size_t next_imu_ = 0, next_pose_ = 0, next_range_ = 0, next_frame_ = 0;

@@ -34,7 +34,7 @@ class SensorIoTask final : public Task {
   }
 
  private:
-  TaskSpec spec_{"sensor_io", Periodic{kNsPerMs, 0}, 95, -1, 0};
+  TaskSpec spec_{.name = "sensor_io", .trigger = Periodic{kNsPerMs, 0}, .priority = 95};
   drivers::ImuSource& imu_;
   drivers::PoseSource& pose_;
   drivers::RangeSource* range_;

@@ -54,7 +54,7 @@ class TagDetectorTask final : public Task {
   }
 
  private:
-  TaskSpec spec_{"tag_detector", OnData{}, 30, -1, 0};
+  TaskSpec spec_{.name = "tag_detector", .trigger = OnData{}, .priority = 30};
   perception::TagDetector& detector_;
   perception::TagPoseParams pose_;
   msg::CameraDescription camera_;

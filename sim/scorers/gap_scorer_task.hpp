@@ -43,7 +43,7 @@ class GapScorerTask final : public ScorerTask {
  private:
   nlohmann::ordered_json detection_rate() const;
   int64_t approach_frames() const;
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
+  TaskSpec spec_{.name = "scorer", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 10, .world = true};
   Inputs in_;
   msg::GapDescription gap_;
   sim::GapCollisionMonitor monitor_;

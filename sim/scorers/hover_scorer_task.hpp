@@ -49,7 +49,7 @@ class HoverScorerTask final : public ScorerTask {
   nlohmann::ordered_json metrics() const override;
 
  private:
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
+  TaskSpec spec_{.name = "scorer", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 10, .world = true};
   Inputs in_;
   int64_t time_limit_ns_;
   std::atomic<bool>& stop_;

@@ -40,7 +40,7 @@ class LandingScorerTask final : public ScorerTask {
   void observe_blackout(const sim::SimLandingSensorsTask* sensors) { sensors_ = sensors; }
 
  private:
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
+  TaskSpec spec_{.name = "scorer", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 10, .world = true};
   Inputs in_;
   const sim::PlatformPath& platform_;
   double camera_rate_hz_;

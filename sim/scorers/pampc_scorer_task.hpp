@@ -66,7 +66,7 @@ class PampcScorerTask final : public ScorerTask {
  private:
   void score_sample(const msg::StateEstimate& truth);
 
-  TaskSpec spec_{"scorer", Periodic{10 * kNsPerMs, 0}, 10, -1, 0, true};
+  TaskSpec spec_{.name = "scorer", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 10, .world = true};
   Inputs in_;
   Setup setup_;
   const sim::PoseSensor* vio_;

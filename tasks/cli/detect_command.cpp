@@ -28,6 +28,7 @@
 #include "core/param_loader.hpp"
 #include "core/msg/camera.hpp"
 #include "core/msg/gap_description.hpp"
+#include "core/msg/vehicle.hpp"
 #include "pipelines/perception/gap_detector.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "tasks/cli/commands.hpp"
@@ -152,6 +153,18 @@ int run_detect_gap(const DetectGapArgs& args) {
   }
   DetectGapFile cfg;
   std::vector<std::string> errors;
+  // A vehicle file (config/vehicles/*.yaml) is taken as it is: its camera is the camera. Anything
+  // else is read strictly, as a camera file with optional gap: and gap_detector: sections.
+  {
+    msg::VehicleDescription vehicle;
+    std::vector<std::string> vehicle_errors;
+    read_params(root, ParamOrigins{args.camera_file, {}}, vehicle, vehicle_errors);
+    if (vehicle_errors.empty()) {
+      YAML::Node camera_only(YAML::NodeType::Map);
+      camera_only["camera"] = root["camera"];
+      root = camera_only;
+    }
+  }
   read_params(root, ParamOrigins{args.camera_file, {}}, cfg, errors);
   if (!errors.empty()) return bad_input(errors.front());
   std::string key, what;
@@ -218,6 +231,16 @@ int run_detect_tag(const DetectTagArgs& args) {
     if (!cv::haveImageReader(file)) return bad_input(file + ": not an image format OpenCV can read");
   }
 
+  // The settings used, on stderr (stdout stays one table or JSON line per image): the flight's
+  // decimation is chosen for a 752x480 camera at the exploration height and misses small tags in
+  // large photos.
+  std::cerr << "swiftlet detect tag: family " << perception::tag_family_name(params.family) << ", decimate "
+            << params.decimate << ", refine-edges " << (params.refine_edges ? 1 : 0) << ", max-hamming "
+            << params.max_hamming << (args.decimate.empty() ? " (the flight's settings)" : "") << "\n";
+  if (params.decimate > 1.0) {
+    std::cerr << "swiftlet detect tag: quads are searched at 1/" << params.decimate
+              << " resolution; for small tags try --decimate 1\n";
+  }
   perception::TagDetector detector(params);
   std::vector<perception::TagDetection> detections(kMaxDetectionsPerImage);
   for (const auto& file : args.images) {

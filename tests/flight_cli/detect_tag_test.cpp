@@ -99,6 +99,17 @@ TEST(DetectTag, OneJsonLinePerImageInArgumentOrder) {
   EXPECT_GE(lines[1].at("detections").size(), 3u);
 }
 
+// With the flight's settings the user is told which they are and how to find small tags, on
+// stderr: stdout stays one JSON line per image.
+TEST(DetectTag, SaysWhichSettingsItUsed) {
+  const RunResult r = run_swiftlet("detect tag " + kImageA + ".jpg --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("decimate 3,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("try --decimate 1"), std::string::npos) << r.output;
+  EXPECT_EQ(json_lines(run_stdout("detect tag " + kImageA + ".jpg --json").output).size(), 1u);
+  EXPECT_EQ(run_swiftlet("detect tag " + kImageA + ".jpg --decimate 1").output.find("try --decimate"), std::string::npos);
+}
+
 TEST(DetectTag, ReadableTableWithoutJson) {
   const RunResult r = run_stdout("detect tag " + kImageA + ".jpg --decimate 1 --refine-edges 0");
   ASSERT_EQ(r.exit_code, 0) << r.output;

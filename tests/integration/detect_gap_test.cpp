@@ -98,6 +98,17 @@ TEST(DetectGap, JsonGivesTheCornersAndPoseOfTheTruth) {
   EXPECT_GT(d.at("edge_points").get<int>(), 100);
 }
 
+// The README's promise: the vehicle file itself serves as the camera file.
+TEST(DetectGap, AVehicleFileIsACameraFile) {
+  const Frame& f = frame();
+  ASSERT_TRUE(f.found);
+  const std::string vehicle = std::string(SWIFTLET_SOURCE_DIR) + "/config/vehicles/gap_830g.yaml";
+  const RunResult r = run_stdout("detect gap " + f.png.string() + " --camera " + vehicle + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(0, r.output.find('\n')));
+  EXPECT_EQ(j["detections"].size(), 1u) << j.dump();
+}
+
 TEST(DetectGap, TableAndImagesWithoutTheGap) {
   const Frame& f = frame();
   // A frame of the camera's size without the gap: no detection, not an error.

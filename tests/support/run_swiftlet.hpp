@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -41,10 +42,24 @@ inline nlohmann::json read_json(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
+// The folders fresh_dir() made in this process, removed when it exits (set SWIFTLET_KEEP_TEST_DIRS
+// to keep them for a look).
+inline std::vector<std::filesystem::path>& made_dirs() {
+  static std::vector<std::filesystem::path> dirs;
+  return dirs;
+}
+
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("swiftlet_it_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  if (made_dirs().empty() && std::getenv("SWIFTLET_KEEP_TEST_DIRS") == nullptr) {
+    std::atexit([] {
+      std::error_code ec;
+      for (const auto& d : made_dirs()) std::filesystem::remove_all(d, ec);
+    });
+  }
+  made_dirs().push_back(dir);
   return dir;
 }
 
