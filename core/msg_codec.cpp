@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <array>
 
+#include <Eigen/Geometry>
+
+#include "core/msg/reference_sampling.hpp"
 #include "core/msg/time.hpp"
 
 namespace swiftlet::codec {
@@ -498,6 +501,34 @@ bool ImageCodec::decode(const json& j, msg::CameraFrame& frame, std::vector<uint
   }
   frame.stride = frame.width;
   return true;
+}
+
+const std::string& PoseInFrameCodec::json_schema() {
+  static const std::string s = [] {
+    json j = json::parse(schema("PoseInFrame", {{"frame_id", R"({"type":"string"})"}}));
+    j["properties"]["timestamp"] = json::parse(
+        R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0}}})");
+    j["properties"]["pose"] = json::parse(std::string(R"({"type":"object","properties":{"position":)") + kVec3 +
+                                          R"(,"orientation":)" + kQuat + "}}");
+    return j.dump();
+  }();
+  return s;
+}
+
+json PoseInFrameCodec::encode_reference(const msg::ReferenceSegment& seg) {
+  const msg::ReferenceState r = msg::sample(seg, seg.t0_ns);
+  const int64_t t = std::max<int64_t>(seg.t0_ns, 0);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(r.yaw_rad, Eigen::Vector3d::UnitZ()));
+  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+          {"frame_id", "world"},
+          {"pose", {{"position", vec3(r.p_W)}, {"orientation", quat(q)}}}};
+}
+
+json PoseInFrameCodec::encode(const msg::StateEstimate& x) {
+  const int64_t t = std::max<int64_t>(x.header.stamp_ns, 0);
+  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+          {"frame_id", "world"},
+          {"pose", {{"position", vec3(x.p_WB)}, {"orientation", quat(x.q_WB)}}}};
 }
 
 }  // namespace swiftlet::codec

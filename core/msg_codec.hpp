@@ -59,6 +59,15 @@ struct ImageCodec {
   static bool decode(const nlohmann::json& j, msg::CameraFrame& frame, std::vector<uint8_t>& pixels, std::string& error);
 };
 
+// Poses as foxglove.PoseInFrame in frame "world" (W), so Foxglove's 3D panel draws them.
+struct PoseInFrameCodec {
+  static const char* schema_name() { return "foxglove.PoseInFrame"; }
+  static const std::string& json_schema();
+  static nlohmann::json encode(const msg::StateEstimate& x);
+  // A reference segment as the pose it commands at its start (position, heading).
+  static nlohmann::json encode_reference(const msg::ReferenceSegment& seg);
+};
+
 // RFC 4648 base64 (written here: no Debian C++ library of ours has it).
 std::string base64_encode(const uint8_t* data, size_t n);
 bool base64_decode(const std::string& text, std::vector<uint8_t>& out);

@@ -48,13 +48,25 @@ class Recorder {
     const ChannelBase& channel() const override { return ch_; }
     void drain(std::vector<Pending>& out) override {
       Recorded<T> r;
-      while (ch_.pop(r)) out.push_back({r.log_time_ns, channel_id_, sequence_++, codec::Codec<T>::encode(r.msg).dump()});
+      while (ch_.pop(r)) {
+        out.push_back({r.log_time_ns, channel_id_, sequence_, codec::Codec<T>::encode(r.msg).dump()});
+        if (mirror_encode_ != nullptr) out.push_back({r.log_time_ns, mirror_id_, sequence_, mirror_encode_(r.msg).dump()});
+        ++sequence_;
+      }
+    }
+    // Also writes every message on a second channel in a standard schema (Foxglove's), encoded by
+    // `encode`: the same data for tools that only know those schemas. Wiring only.
+    void mirror(uint16_t channel_id, nlohmann::json (*encode)(const T&)) {
+      mirror_id_ = channel_id;
+      mirror_encode_ = encode;
     }
 
    private:
     Channel<Recorded<T>> ch_;
     uint16_t channel_id_;
     uint32_t sequence_ = 0;
+    uint16_t mirror_id_ = 0;
+    nlohmann::json (*mirror_encode_)(const T&) = nullptr;
   };
 
   // Camera frames: push() copies the pixels into one of a few buffers allocated at wiring (a
@@ -109,6 +121,15 @@ class Recorder {
     Topic<T>& ref = *t;
     topics_.push_back(std::move(t));
     return ref;
+  }
+  // A topic recorded twice: in our schema on `topic` and in a standard one on `mirror_topic`.
+  template <class T>
+  Topic<T>& add_topic(const std::string& topic, size_t capacity, const std::string& mirror_topic,
+                      const char* mirror_schema_name, const std::string& mirror_schema,
+                      nlohmann::json (*encode)(const T&)) {
+    Topic<T>& t = add_topic<T>(topic, capacity);
+    t.mirror(writer_.add_channel(schema_for(mirror_schema_name, mirror_schema), mirror_topic, "json"), encode);
+    return t;
   }
   FrameTopic& add_frame_topic(const std::string& topic, int width, int height) {
     const uint16_t schema = schema_for(codec::ImageCodec::schema_name(), codec::ImageCodec::json_schema());

@@ -70,7 +70,7 @@ const TaskStats* RuntimeBase::stats(const std::string& task_name) const {
 int64_t RuntimeBase::execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns) {
   Tick tick{now_ns, e.has_run ? now_ns - e.last_run_ns : 0, e.stats.runs};
   trace::TaskTrace& tr = e.task->task_trace();
-  if (tr.active()) tr.begin_slice(wall_start_ns);
+  if (tr.active()) tr.begin_slice(wall_start_ns, now_ns);
   e.task->step(tick);
   const int64_t wall_end_ns = monotonic_now_ns();
   if (tr.active()) tr.end_slice(wall_end_ns);

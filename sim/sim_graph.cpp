@@ -42,7 +42,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_};
   scorer_ = world_->make_scorer(scorer_ctx);
   if (recorder != nullptr) {
-    plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/truth", 256));
+    plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>(
+        "/truth", 256, "/truth_pose", codec::PoseInFrameCodec::schema_name(), codec::PoseInFrameCodec::json_schema(),
+        &codec::PoseInFrameCodec::encode));
     recorder_task_ = std::make_unique<tasks::RecorderTask>(*recorder);
   }
 }

@@ -96,12 +96,16 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
       gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8),
                            &recorder->add_frame_topic("/camera", camera.width_px, camera.height_px));
     }
-    ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>("/estimate", 64));
+    ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>(
+        "/estimate", 64, "/estimate_pose", codec::PoseInFrameCodec::schema_name(), codec::PoseInFrameCodec::json_schema(),
+        &codec::PoseInFrameCodec::encode));
     auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
     if (controller_) controller_->record_to(&rate_topic);
     if (mpc_) mpc_->record_to(&rate_topic);
     rate_loop_->record_to(&recorder->add_topic<msg::MotorCommand>("/motor_command", 256));
-    mission_->record_to(&recorder->add_topic<msg::ReferenceSegment>("/reference", 16),
+    mission_->record_to(&recorder->add_topic<msg::ReferenceSegment>(
+                            "/reference", 16, "/reference_pose", codec::PoseInFrameCodec::schema_name(),
+                            codec::PoseInFrameCodec::json_schema(), &codec::PoseInFrameCodec::encode_reference),
                         &recorder->add_topic<msg::MissionStatus>("/mission_status", 16));
   }
 }

@@ -138,7 +138,10 @@ void ChromeTraceWriter::write_event(const Event& e) {
     append_int(out_, e.track_id);
     append_ts("ts", ts);
     append_ts("dur", e.dur_ns);
-    out_ += '}';
+    // The step's time on the runtime's clock (sim time in lockstep): match a slice to the log.
+    out_ += ",\"args\":{\"t_ns\":";
+    append_uint(out_, e.trace_id);
+    out_ += "}}";
   } else if (e.kind == static_cast<uint8_t>(EventKind::kStage)) {
     begin_record();
     out_ += "{\"ph\":\"i\",\"s\":\"t\",\"name\":";

@@ -14,7 +14,8 @@ enum class EventKind : uint8_t { kSlice = 0, kStage = 1 };
 struct Event {
   int64_t ts_ns = 0;      // monotonic wall time
   int64_t dur_ns = 0;     // slices only
-  uint64_t trace_id = 0;  // stages only; 0 = not part of a flow
+  uint64_t trace_id = 0;  // stages: the sample's id (0 = not part of a flow); slices: the task's
+                          // time in ns (sim time in lockstep), so a trace lines up with its MCAP
   uint16_t name_id = 0;   // interned name (task name for slices, stage name for stages)
   uint16_t track_id = 0;
   uint8_t kind = 0;       // EventKind

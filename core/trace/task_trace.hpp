@@ -24,8 +24,10 @@ class TaskTrace {
   uint16_t track_id() const { return track_id_; }
 
   // Hot path (only when active()).
-  void begin_slice(int64_t wall_ns) {
+  // task_time_ns: the runtime's time of the step (the Tick's now_ns: sim time in lockstep).
+  void begin_slice(int64_t wall_ns, int64_t task_time_ns = 0) {
     begin_ns_ = wall_ns;
+    task_time_ns_ = task_time_ns;
     ordinal_ = 0;
   }
   void stage(uint16_t name_id, uint64_t trace_id) {
@@ -34,12 +36,14 @@ class TaskTrace {
   }
   void end_slice(int64_t wall_end_ns) {
     const int64_t dur = std::max(wall_end_ns - begin_ns_, ordinal_ + 1);
-    buffer_->push(Event{begin_ns_, dur, 0, slice_name_id_, track_id_, static_cast<uint8_t>(EventKind::kSlice)});
+    buffer_->push(Event{begin_ns_, dur, static_cast<uint64_t>(std::max<int64_t>(task_time_ns_, 0)), slice_name_id_,
+                        track_id_, static_cast<uint8_t>(EventKind::kSlice)});
   }
 
  private:
   TraceBuffer* buffer_ = nullptr;
   int64_t begin_ns_ = 0;
+  int64_t task_time_ns_ = 0;
   int64_t ordinal_ = 0;
   uint16_t track_id_ = 0;
   uint16_t slice_name_id_ = 0;

@@ -50,6 +50,26 @@ TEST(RecordReplay, RecordedHoverReplaysToIdenticalOutputs) {
     EXPECT_GT(counts.count(topic) ? counts.at(topic) : 0u, 0u) << topic;
   }
   EXPECT_EQ(counts.at("/imu"), summary["channels"]["imu->ekf"]["pushed"].get<size_t>());
+  // Foxglove's 3D panel: truth and estimate also as foxglove.PoseInFrame in frame "world".
+  EXPECT_EQ(counts.at("/truth_pose"), counts.at("/truth"));
+  EXPECT_EQ(counts.at("/estimate_pose"), counts.at("/estimate"));
+  EXPECT_EQ(counts.at("/reference_pose"), counts.at("/reference"));  // the reference as positions
+  std::map<uint16_t, std::string> schema_of;
+  for (const auto& sc : log.schemas) schema_of[sc.id] = sc.name;
+  std::map<uint16_t, std::string> topic_of;
+  for (const auto& c : log.channels) {
+    topic_of[c.id] = c.topic;
+    if (c.topic == "/truth_pose" || c.topic == "/estimate_pose" || c.topic == "/reference_pose") {
+      EXPECT_EQ(schema_of[c.schema_id], "foxglove.PoseInFrame");
+    }
+  }
+  for (const auto& m : log.messages) {
+    if (topic_of[m.channel_id] != "/estimate_pose") continue;
+    const auto j = nlohmann::json::parse(m.data);
+    EXPECT_EQ(j["frame_id"], "world");
+    EXPECT_TRUE(j["pose"]["orientation"].contains("w") && j["timestamp"].contains("nsec")) << j.dump();
+    break;
+  }
   EXPECT_EQ(counts.at("/motor_command"), summary["tasks"]["rate_loop"]["runs"].get<size_t>());
   for (const auto& [name, ch] : summary["channels"].items()) EXPECT_EQ(ch["dropped"].get<int>(), 0) << name;
 

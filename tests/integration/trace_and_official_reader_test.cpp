@@ -10,6 +10,7 @@
 
 #include "core/mcap/mcap_reader.hpp"
 #include "../support/run_swiftlet.hpp"
+#include "core/msg/time.hpp"
 
 namespace swiftlet::testing {
 namespace {
@@ -25,6 +26,7 @@ TEST(Trace, RunWritesPerfettoLoadableTraceAndLatencies) {
   const auto trace = read_json(dir / "trace.json");
   ASSERT_TRUE(trace.contains("traceEvents"));
   std::map<std::string, int> phases;
+  int64_t max_t_ns = 0;
   std::map<int, std::string> thread_names;
   std::map<std::string, int> slices_per_task;
   for (const auto& e : trace["traceEvents"]) {
@@ -34,9 +36,14 @@ TEST(Trace, RunWritesPerfettoLoadableTraceAndLatencies) {
     if (ph == "X") {
       ++slices_per_task[e["name"].get<std::string>()];
       EXPECT_GE(e["dur"].get<double>(), 0.0);
+      // Each slice carries the step's sim time (lockstep: whole base ticks), to find it in the MCAP.
+      const int64_t t_ns = e["args"]["t_ns"].get<int64_t>();
+      EXPECT_EQ(t_ns % kNsPerMs, 0) << e.dump();
+      max_t_ns = std::max(max_t_ns, t_ns);
     }
   }
   EXPECT_GT(phases["X"], 100);
+  EXPECT_GT(max_t_ns, kNsPerS);  // sim time advances over the run
   EXPECT_GT(phases["s"], 0);
   EXPECT_GT(phases["f"], 0);  // some IMU samples' flows reach a motor command
   std::set<std::string> names;
