@@ -383,6 +383,11 @@ bool Codec<msg::RangeSample>::decode(const json& j, msg::RangeSample& m, std::st
 
 // ---- Camera frames (foxglove.RawImage) -------------------------------------------------------
 namespace {
+// Foxglove's time: {sec, nsec} since the epoch of the run's clock (negative clamps to 0).
+json foxglove_time(int64_t t_ns) {
+  const int64_t t = std::max<int64_t>(t_ns, 0);
+  return {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}};
+}
 constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 }  // namespace
 
@@ -463,8 +468,7 @@ json ImageCodec::encode(const msg::CameraFrame& f, const uint8_t* pixels) {
     }
     data = base64_encode(packed.data(), packed.size());
   }
-  const int64_t t = f.header.stamp_ns;
-  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+  return {{"timestamp", foxglove_time(f.header.stamp_ns)},
           {"frame_id", "camera"},
           {"width", f.width},
           {"height", f.height},
@@ -517,16 +521,14 @@ const std::string& PoseInFrameCodec::json_schema() {
 
 json PoseInFrameCodec::encode_reference(const msg::ReferenceSegment& seg) {
   const msg::ReferenceState r = msg::sample(seg, seg.t0_ns);
-  const int64_t t = std::max<int64_t>(seg.t0_ns, 0);
   const Eigen::Quaterniond q(Eigen::AngleAxisd(r.yaw_rad, Eigen::Vector3d::UnitZ()));
-  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+  return {{"timestamp", foxglove_time(seg.t0_ns)},
           {"frame_id", "world"},
           {"pose", {{"position", vec3(r.p_W)}, {"orientation", quat(q)}}}};
 }
 
 json PoseInFrameCodec::encode(const msg::StateEstimate& x) {
-  const int64_t t = std::max<int64_t>(x.header.stamp_ns, 0);
-  return {{"timestamp", {{"sec", t / kNsPerS}, {"nsec", t % kNsPerS}}},
+  return {{"timestamp", foxglove_time(x.header.stamp_ns)},
           {"frame_id", "world"},
           {"pose", {{"position", vec3(x.p_WB)}, {"orientation", quat(x.q_WB)}}}};
 }
