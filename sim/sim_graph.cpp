@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/scene_markers.hpp"
+
 namespace swiftlet::sim {
 
 SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cfg_(cfg) {
@@ -42,6 +44,8 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_};
   scorer_ = world_->make_scorer(scorer_ctx);
   if (recorder != nullptr) {
+    const nlohmann::json scene = world_->scene();
+    if (!scene.is_null()) recorder->write_now("/scene", kSceneUpdateSchema, scene_update_json_schema(), 0, scene.dump());
     plant_task_->record_to(&recorder->add_topic<msg::StateEstimate>(
         "/truth", 256, "/truth_pose", codec::PoseInFrameCodec::schema_name(), codec::PoseInFrameCodec::json_schema(),
         &codec::PoseInFrameCodec::encode));

@@ -7,6 +7,7 @@
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/gap_pattern.hpp"
 #include "sim/render/surfaces.hpp"
+#include "sim/scene_markers.hpp"
 #include "sim/scorers/gap_scorer_task.hpp"
 #include "sim/sim_gap_camera_task.hpp"
 
@@ -35,6 +36,7 @@ class GapWorld final : public MissionWorld {
   void add_to(RuntimeBase& runtime) override {
     if (camera_task_) runtime.add(*camera_task_);
   }
+  nlohmann::json scene() const override { return gap_scene(cfg_.flight.gap); }
   std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
     return std::make_unique<GapScorerTask>(GapScorerTask::Inputs{ctx.truth, ctx.reference, ctx.status, gap_pose_},
                                            cfg_.flight.gap, cfg_.vehicle(), s_to_ns(cfg_.duration_s), ctx.stop,

@@ -7,6 +7,7 @@
 #include "sim/missions/sim_kit.hpp"
 #include "sim/platform_path.hpp"
 #include "sim/rangefinder.hpp"
+#include "sim/scene_markers.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/surfaces.hpp"
 #include "sim/render/tag_texture.hpp"
@@ -49,6 +50,7 @@ class LandingWorld final : public MissionWorld {
     ctx.bindings.detection_observer = detections_;
   }
   void add_to(RuntimeBase& runtime) override { runtime.add(*sensors_); }
+  nlohmann::json scene() const override { return platform_path_scene(*platform_, cfg_.duration_s); }
   std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
     auto scorer = std::make_unique<LandingScorerTask>(LandingScorerTask::Inputs{ctx.truth, ctx.status, *detections_},
                                                       *platform_, cfg_.landing_sim.camera_rate_hz,

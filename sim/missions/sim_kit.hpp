@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/channel.hpp"
 #include "core/channel_set.hpp"
 #include "core/runtime.hpp"
@@ -55,6 +57,8 @@ class MissionWorld {
   // Adds the world's tasks; they run after the plant and before the flight graph.
   virtual void add_to(RuntimeBase& /*runtime*/) {}
   virtual std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) = 0;
+  // What Foxglove's 3D panel should draw of this world (a foxglove.SceneUpdate), or null.
+  virtual nlohmann::json scene() const { return nullptr; }
 };
 
 struct SimKit {

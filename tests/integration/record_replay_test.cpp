@@ -92,6 +92,30 @@ TEST(RecordReplay, RecordedGapCameraFlightReplaysItsFramesToIdenticalOutputs) {
   ASSERT_EQ(sim.exit_code, 1) << sim.output;  // the time limit ends it before the traverse
   const auto summary = read_json(dir / "summary.json");
   ASSERT_GT(summary["channels"]["record:/camera"]["pushed"].get<int>(), 60);
+  // The gap is drawn in Foxglove's 3D panel: one foxglove.SceneUpdate on /scene, opening and frame.
+  {
+    mcap::LogContents log;
+    mcap::ReadError err;
+    ASSERT_TRUE(mcap::read_log((dir / "log.mcap").string(), log, err)) << err.what;
+    std::map<uint16_t, std::string> schema_of;
+    for (const auto& sc : log.schemas) schema_of[sc.id] = sc.name;
+    int scenes = 0;
+    for (const auto& c : log.channels) {
+      if (c.topic != "/scene") continue;
+      EXPECT_EQ(schema_of[c.schema_id], "foxglove.SceneUpdate");
+      for (const auto& m : log.messages) {
+        if (m.channel_id != c.id) continue;
+        ++scenes;
+        const auto j = nlohmann::json::parse(m.data);
+        ASSERT_EQ(j["entities"].size(), 1u);
+        EXPECT_EQ(j["entities"][0]["id"], "gap");
+        EXPECT_EQ(j["entities"][0]["frame_id"], "world");
+        ASSERT_EQ(j["entities"][0]["lines"].size(), 2u);
+        EXPECT_EQ(j["entities"][0]["lines"][0]["points"].size(), 4u);
+      }
+    }
+    EXPECT_EQ(scenes, 1);
+  }
   EXPECT_EQ(summary["channels"]["record:/camera"]["dropped"].get<int>(), 0);
   const auto out = fresh_dir("replay_gap");
   const RunResult replay = run_swiftlet("replay " + (dir / "log.mcap").string() + " --out " + out.string());

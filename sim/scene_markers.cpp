@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/scene_markers.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace swiftlet::sim {
+
+namespace {
+
+using nlohmann::json;
+
+json point(const Eigen::Vector3d& p) { return {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}; }
+
+// One line primitive (type: 0 strip, 1 loop, 2 list) with its points in W.
+json line(int type, const std::vector<Eigen::Vector3d>& points, double r, double g, double b) {
+  json pts = json::array();
+  for (const auto& p : points) pts.push_back(point(p));
+  return {{"type", type},
+          {"pose", {{"position", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}}},
+                    {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}}}},
+          {"thickness", 0.03},
+          {"scale_invisible", false},
+          {"points", pts},
+          {"color", {{"r", r}, {"g", g}, {"b", b}, {"a", 1.0}}},
+          {"colors", json::array()},
+          {"indices", json::array()}};
+}
+
+json entity(const char* id, json lines) {
+  return {{"timestamp", {{"sec", 0}, {"nsec", 0}}},
+          {"frame_id", "world"},
+          {"id", id},
+          {"lifetime", {{"sec", 0}, {"nsec", 0}}},  // forever
+          {"frame_locked", false},
+          {"metadata", json::array()},
+          {"arrows", json::array()},
+          {"cubes", json::array()},
+          {"spheres", json::array()},
+          {"cylinders", json::array()},
+          {"lines", std::move(lines)},
+          {"triangles", json::array()},
+          {"texts", json::array()},
+          {"models", json::array()}};
+}
+
+json update(json entity) { return {{"deletions", json::array()}, {"entities", json::array({std::move(entity)})}}; }
+
+}  // namespace
+
+const std::string& scene_update_json_schema() {
+  static const std::string s =
+      R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":"foxglove.SceneUpdate","type":"object",)"
+      R"("properties":{"deletions":{"type":"array"},"entities":{"type":"array"}}})";
+  return s;
+}
+
+json gap_scene(const msg::GapDescription& gap) {
+  const Eigen::Matrix3d R = gap.R_WG();
+  const auto rectangle = [&](double half_w, double half_h) {
+    std::vector<Eigen::Vector3d> corners;
+    for (const auto& [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+      corners.push_back(gap.center_W + R * Eigen::Vector3d(sx * half_w, sy * half_h, 0.0));
+    }
+    return corners;
+  };
+  json lines = json::array();
+  lines.push_back(line(1, rectangle(0.5 * gap.width_m, 0.5 * gap.height_m), 1.0, 0.3, 0.1));  // the opening
+  lines.push_back(line(1, rectangle(0.5 * gap.width_m + gap.frame_border_m, 0.5 * gap.height_m + gap.frame_border_m),
+                       0.6, 0.6, 0.6));  // the frame's outer edge
+  return update(entity("gap", std::move(lines)));
+}
+
+json platform_path_scene(const PlatformPath& path, double duration_s) {
+  std::vector<Eigen::Vector3d> points;
+  const int n = std::clamp(static_cast<int>(duration_s / 0.1), 1, 100000);
+  for (int i = 0; i <= n; ++i) points.push_back(path.at(0.1 * i).p_W);
+  json lines = json::array();
+  lines.push_back(line(0, points, 0.1, 0.6, 1.0));
+  return update(entity("platform_path", std::move(lines)));
+}
+
+}  // namespace swiftlet::sim
