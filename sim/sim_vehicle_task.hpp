@@ -2,7 +2,7 @@
 // plant, 1 kHz, top priority: applies the newest motor and arm commands, steps the Simbody plant
 // by one millisecond, samples the IMU and the VIO-like pose sensor (delivered after its latency)
 // and publishes ground truth for the scorer. Sensor data leaves through channels that the
-// sim drivers (sim_drivers.hpp) expose to the flight graph.
+// channel-backed drivers (drivers/channel_drivers.hpp) expose to the flight graph.
 #pragma once
 #include <memory>
 
