@@ -334,7 +334,7 @@ bool Codec<msg::MissionStatus>::decode(const json& j, msg::MissionStatus& m, std
   int mode = 0;
   f.num("mode_id", mode);
   f.num("done", m.done);
-  if (f.ok() && (mode < 0 || mode > static_cast<int>(msg::MissionMode::Failsafe))) {
+  if (f.ok() && (mode < 0 || mode > static_cast<int>(msg::MissionMode::kLast))) {
     error = "field 'mode_id': unknown mode " + std::to_string(mode);
     return false;
   }
@@ -378,6 +378,29 @@ bool Codec<msg::RangeSample>::decode(const json& j, msg::RangeSample& m, std::st
   f.header(m.header);
   f.num("range_m", m.range_m);
   f.num("valid", m.valid);
+  return f.ok();
+}
+
+// ---- AvoidanceStatus -------------------------------------------------------------------------
+const char* Codec<msg::AvoidanceStatus>::schema_name() { return "swiftlet.AvoidanceStatus"; }
+const std::string& Codec<msg::AvoidanceStatus>::json_schema() {
+  static const std::string s =
+      schema("AvoidanceStatus", {{"header", kHeader}, {"active", kBool}, {"tracks", kInteger}, {"min_eta_m", kNumber},
+                                 {"max_force_mps", kNumber}, {"v_cmd_W", kVec3}});
+  return s;
+}
+json Codec<msg::AvoidanceStatus>::encode(const msg::AvoidanceStatus& m) {
+  return {{"header", header(m.header)}, {"active", m.active},        {"tracks", m.tracks},
+          {"min_eta_m", m.min_eta_m},   {"max_force_mps", m.max_force_mps}, {"v_cmd_W", vec3(m.v_cmd_W)}};
+}
+bool Codec<msg::AvoidanceStatus>::decode(const json& j, msg::AvoidanceStatus& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.num("active", m.active);
+  f.num("tracks", m.tracks);
+  f.num("min_eta_m", m.min_eta_m);
+  f.num("max_force_mps", m.max_force_mps);
+  f.vec3("v_cmd_W", m.v_cmd_W);
   return f.ok();
 }
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/frame_pool.hpp"
+#include "core/msg/avoidance_status.hpp"
 #include "core/msg/commands.hpp"
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/mission_status.hpp"
@@ -46,6 +47,7 @@ SWIFTLET_DECLARE_CODEC(msg::ReferenceSegment)
 SWIFTLET_DECLARE_CODEC(msg::MissionStatus)
 SWIFTLET_DECLARE_CODEC(msg::TargetDetection)
 SWIFTLET_DECLARE_CODEC(msg::RangeSample)
+SWIFTLET_DECLARE_CODEC(msg::AvoidanceStatus)
 #undef SWIFTLET_DECLARE_CODEC
 
 // Camera frames as foxglove.RawImage (mono8; `data` base64 as Foxglove's JSON encoding of bytes)

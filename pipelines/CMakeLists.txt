@@ -26,6 +26,11 @@ if(_mission_type STREQUAL "INTERFACE_LIBRARY")
 else()
   target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation)
 endif()
+# Obstacle avoidance tracks obstacles with the estimation domain's Kalman filter (D.3.1).
+get_target_property(_planning_type swiftlet_planning TYPE)
+if(NOT _planning_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(swiftlet_planning PUBLIC swiftlet_estimation)
+endif()
 # The gap traverse optimization (A.6) uses NLopt's SLSQP, as the thesis did.
 find_package(NLopt REQUIRED)
 get_target_property(_planning_type swiftlet_planning TYPE)

@@ -94,4 +94,13 @@ class QuadrotorPlant {
   std::unique_ptr<Impl> impl_;
 };
 
+// A part of the world that moves with the plant's free bodies (thrown objects, App. D): attached
+// once the plant exists, and updated right after every step, in the plant task's thread.
+class PlantStepHook {
+ public:
+  virtual ~PlantStepHook() = default;
+  virtual void attach(QuadrotorPlant& plant) = 0;
+  virtual void after_step(QuadrotorPlant& plant, int64_t now_ns) = 0;
+};
+
 }  // namespace swiftlet::sim

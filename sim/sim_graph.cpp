@@ -23,7 +23,9 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   auto& status_scorer = channels_.make<msg::MissionStatus>("mission->scorer.status", 8);
 
   const msg::VehicleDescription& vehicle = cfg_.vehicle();
-  plant_ = std::make_unique<QuadrotorPlant>(vehicle, cfg_.plant);
+  plant_ = std::make_unique<QuadrotorPlant>(vehicle, cfg_.plant, world_->free_bodies());
+  PlantStepHook* hook = world_->plant_hook();
+  if (hook != nullptr) hook->attach(*plant_);
   imu_model_ = std::make_unique<ImuModel>(cfg_.vehicle().imu, stream_seed(seed, 1));
   pose_sensor_ = std::make_unique<PoseSensor>(cfg_.pose, stream_seed(seed, 2));
   const LandmarkWorld vio = world_->vio_world();
@@ -37,6 +39,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   plant_task_ = std::make_unique<SimVehicleTask>(
       *plant_, *imu_model_, *pose_sensor_,
       SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
+  plant_task_->set_step_hook(hook);
   tasks::FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_,
                                         world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
   WorldContext world_ctx{channels_, truth_sensors, bindings};

@@ -9,6 +9,7 @@ void SimVehicleTask::step(const Tick& tick) {
   msg::ArmCommand arm;
   if (ch_.arm_in.pop_latest(arm)) plant_.set_arm_command(arm);
   plant_.step();
+  if (hook_ != nullptr) hook_->after_step(plant_, tick.now_ns);
   // Sensors are stamped in the runtime's clock: the sample of this tick describes the plant now.
   PlantState s = plant_.state();
   s.t_ns = tick.now_ns;

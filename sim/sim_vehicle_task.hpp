@@ -33,6 +33,8 @@ class SimVehicleTask final : public Task {
   void step(const Tick& tick) override;
   const PlantState& state() const { return plant_.state(); }
   void record_to(Recorder::Topic<msg::StateEstimate>* truth) { rec_truth_ = truth; }
+  // What moves with the plant's free bodies, updated after every step (nullptr: nothing).
+  void set_step_hook(PlantStepHook* hook) { hook_ = hook; }
 
  private:
   TaskSpec spec_{.name = "plant", .trigger = Periodic{kNsPerMs, 0}, .priority = 99, .world = true};
@@ -42,6 +44,7 @@ class SimVehicleTask final : public Task {
   Channels ch_;
   uint64_t truth_seq_ = 0;
   Recorder::Topic<msg::StateEstimate>* rec_truth_ = nullptr;
+  PlantStepHook* hook_ = nullptr;
 };
 
 }  // namespace swiftlet::sim

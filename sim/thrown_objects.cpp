@@ -90,6 +90,13 @@ void ThrownObjects::launch(QuadrotorPlant& plant, int i, int64_t now_ns) {
   const double el = params_.elevation_deg * kDegToRad;
   o.p_launch_W = v.p_WB + params_.distance_m * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   o.aim_W = v.p_WB + params_.aim_sigma_m * aim_err;
+  if (params_.lead) {
+    // Where the vehicle will be when the object arrives: a fixed point of tau = |aim - launch| / speed
+    // (a contraction for vehicle speeds below the object's; three steps are within a millimetre).
+    for (int k = 0; k < 3; ++k) {
+      o.aim_W = v.p_WB + v.v_WB * ((o.aim_W - o.p_launch_W).norm() / params_.speed_mps) + params_.aim_sigma_m * aim_err;
+    }
+  }
   const Eigen::Vector3d d = o.aim_W - o.p_launch_W;
   const double tau = d.norm() / params_.speed_mps;
   o.v_launch_W = d / tau - 0.5 * tau * gravity_W();

@@ -36,6 +36,7 @@ struct ThrowParams {
   double azimuth_deg = 0.0;        // launch point direction from the vehicle's heading (0: ahead)
   double azimuth_spread_deg = 15.0;  // launch direction drawn uniformly within +- this
   double aim_sigma_m = 0.0;        // aim point = vehicle position + N(0, sigma^2) per axis
+  bool lead = false;               // aim where the vehicle's velocity at launch takes it by the arrival
   double spin_radps = 6.0;         // boxes and sticks: tumble rate about a random axis
   double mass_kg = 0.06;
   double ball_radius_m = 0.10;     // C.5: r_o = 10 cm
@@ -58,6 +59,7 @@ struct ThrowParams {
     v.num("azimuth_deg", azimuth_deg, -180.0, 180.0, "launch point direction from the vehicle's heading, deg");
     v.num("azimuth_spread_deg", azimuth_spread_deg, 0.0, 180.0, "launch direction spread (uniform +-), deg");
     v.num("aim_sigma_m", aim_sigma_m, 0.0, 10.0, "aim error around the vehicle's position, 1-sigma per axis, m");
+    v.flag("lead", lead, "aim ahead of a moving vehicle: its position at the object's arrival, at its launch-time velocity");
     v.num("spin_radps", spin_radps, 0.0, 200.0, "tumble rate of boxes and sticks, rad/s");
     v.num("mass_kg", mass_kg, 1e-3, 10.0, "object mass, kg");
     v.num("ball_radius_m", ball_radius_m, 0.005, 2.0, "ball radius, m");
@@ -90,17 +92,19 @@ struct ThrownObject {
 double min_distance(const Eigen::Isometry3d& T_WB, const ThrownObject& object);
 bool hit(const Eigen::Isometry3d& T_WB, const ThrownObject& object, double vehicle_radius_m);
 
-class ThrownObjects {
+class ThrownObjects final : public PlantStepHook {
  public:
   ThrownObjects(const ThrowParams& params, uint64_t seed);
 
   // The plant's free bodies, one per object (QuadrotorPlant's constructor).
   std::vector<FreeBodySpec> bodies() const;
   // Parks the objects (held, out of sight below the ground) until their launch.
-  void attach(QuadrotorPlant& plant);
-  // After each plant step at now_ns: launches what is due, aimed at the vehicle's position now,
-  // and refreshes the objects' states and their closest approach to the vehicle.
+  void attach(QuadrotorPlant& plant) override;
+  // After each plant step at now_ns: launches what is due, aimed at the vehicle's position now
+  // (with `lead`, where its velocity takes it by the object's arrival), and refreshes the objects'
+  // states and their closest approach to the vehicle.
   void update(QuadrotorPlant& plant, int64_t now_ns);
+  void after_step(QuadrotorPlant& plant, int64_t now_ns) override { update(plant, now_ns); }
 
   const ThrowParams& params() const { return params_; }
   int count() const { return static_cast<int>(objects_.size()); }

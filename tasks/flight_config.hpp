@@ -19,7 +19,9 @@
 #include "pipelines/control/rate_controller.hpp"
 #include "pipelines/estimation/ekf.hpp"
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/perception/event/event_detector_params.hpp"
 #include "pipelines/perception/gap_detector.hpp"
+#include "pipelines/planning/obstacle_avoidance.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "pipelines/perception/tag_pose.hpp"
 #include "pipelines/perception/gap_pose.hpp"
@@ -68,6 +70,9 @@ struct FlightConfig {
   perception::GapPoseParams gap_pose;
   perception::TagPoseParams tag_pose;  // the printed pad's tags (in sim: the simulated pad's)
   msg::GapDescription gap;
+  perception::EventDetectorParams event_detector;  // App. D.3.1 (dodge)
+  perception::StereoMatchParams stereo_match;      // D.8 (dodge, stereo rig)
+  planning::ObstacleAvoidanceParams avoidance;     // D.3.2 (dodge)
   PerceptionParams perception;
   msg::VehicleDescription vehicle;   // from the vehicle file (read separately, `vehicle.` keys)
 
@@ -90,6 +95,9 @@ struct FlightConfig {
     if (reads("gap_detector")) v.section("gap_detector", gap_detector);
     if (reads("gap_pose")) v.section("gap_pose", gap_pose);
     if (reads("gap")) v.section("gap", gap);
+    if (reads("event_detector")) v.section("event_detector", event_detector);
+    if (reads("stereo_match")) v.section("stereo_match", stereo_match);
+    if (reads("avoidance")) v.section("avoidance", avoidance);
     v.section("perception", perception);
   }
   void valid(const ParamReport& report) const;

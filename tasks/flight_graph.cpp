@@ -30,6 +30,24 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
       gap_camera ? &channels_.make<msg::PoseMeasurement>("gap_detector->ekf", 16) : nullptr;
   Channel<msg::MissionStatus>* status_ekf =
       gap_camera ? &channels_.make<msg::MissionStatus>("mission->ekf.status", 8) : nullptr;
+  // Dodge: the event cameras bound decide mono (one) or the stereo rig (two).
+  if (needs.event_detector) {
+    if (b.event_packets[0] == nullptr) throw std::runtime_error(cfg.mission + ": needs the event camera's packets");
+    const msg::EventCameraRig& rig = cfg.vehicle.event_camera;
+    event_cameras_ = b.event_packets[1] != nullptr ? std::vector<msg::CameraDescription>{rig.stereo_top, rig.stereo_bottom()}
+                                                   : std::vector<msg::CameraDescription>{rig.mono};
+  }
+  const bool avoid = needs.event_detector && needs.avoidance;
+  Channel<msg::ImuSample>* imu_events = needs.event_detector ? &channels_.make<msg::ImuSample>("imu->event_detector", 64) : nullptr;
+  Channel<msg::ObstacleDetection>* det_avoid =
+      avoid ? &channels_.make<msg::ObstacleDetection>("event_detector->avoidance", 16) : nullptr;
+  Channel<msg::StateEstimate>* est_avoid = avoid ? &channels_.make<msg::StateEstimate>("ekf->avoidance", 32) : nullptr;
+  Channel<msg::ReferenceSegment>* ref_avoid = avoid ? &channels_.make<msg::ReferenceSegment>("mission->avoidance", 8) : nullptr;
+  Channel<msg::RateThrustCommand>* cmd_avoid =
+      avoid ? &channels_.make<msg::RateThrustCommand>("avoidance->rate_loop", 8) : nullptr;
+  // 64: the 50 Hz mission drains ~20 per step of the ~1 kHz updates.
+  Channel<msg::AvoidanceStatus>* status_avoid =
+      avoid ? &channels_.make<msg::AvoidanceStatus>("avoidance->mission", 64) : nullptr;
 
   if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
     throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
@@ -37,12 +55,14 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   ekf_.init(cfg.ekf);
 
   SensorIoTask::Outputs io_out{{&imu_ekf, &imu_rate}, {&pose_ekf}, {}};
+  if (imu_events != nullptr) io_out.imu.push_back(imu_events);
   if (range_mission != nullptr) io_out.range.push_back(range_mission);
   sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, std::move(io_out), needs.rangefinder ? b.range : nullptr);
-  rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate},
+  rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate, cmd_avoid},
                                               b.motors, imu_to_motor_ns);
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
   if (est_tag != nullptr) est_out.push_back(est_tag);
+  if (est_avoid != nullptr) est_out.push_back(est_avoid);
   ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf, pose_gap, status_ekf}, std::move(est_out),
                                         imu_to_estimate_ns);
   const control::PositionControllerParams position = cfg.position_controller_for_vehicle();
@@ -64,9 +84,10 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (b.reference_observer != nullptr) mission_out.reference.push_back(b.reference_observer);
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
   if (status_ekf != nullptr) mission_out.status.push_back(status_ekf);
+  if (ref_avoid != nullptr) mission_out.reference.push_back(ref_avoid);
   mission_logic_ = cfg.kit->make(cfg);
   mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
-                                           MissionTask::SensorInputs{det_mission, range_mission});
+                                           MissionTask::SensorInputs{det_mission, range_mission, status_avoid});
   if (tags) {
     tag_detector_ = std::make_unique<perception::TagDetector>(cfg.tag_detector);
     std::vector<Channel<msg::TargetDetection>*> det_out{det_mission};
@@ -80,6 +101,22 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (b.gap_pose_observer != nullptr) gap_out.push_back(b.gap_pose_observer);
     gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.camera, cfg.gap, *b.frames,
                                                   std::move(gap_out));
+  }
+
+  if (needs.event_detector) {
+    std::vector<Channel<msg::ObstacleDetection>*> det_out;
+    if (det_avoid != nullptr) det_out.push_back(det_avoid);
+    if (b.obstacle_observer != nullptr) det_out.push_back(b.obstacle_observer);
+    event_task_ = std::make_unique<EventDetectorTask>(cfg.event_detector, cfg.stereo_match, event_cameras_,
+                                                      EventDetectorTask::Inputs{b.event_packets, *imu_events},
+                                                      std::move(det_out));
+  }
+  if (avoid) {
+    std::vector<Channel<msg::AvoidanceStatus>*> status_out{status_avoid};
+    if (b.avoidance_observer != nullptr) status_out.push_back(b.avoidance_observer);
+    avoidance_task_ = std::make_unique<AvoidanceTask>(
+        cfg.avoidance, position, event_cameras_, AvoidanceTask::Inputs{*det_avoid, *est_avoid, *ref_avoid},
+        AvoidanceTask::Outputs{*cmd_avoid, std::move(status_out)}, events_to_command_ns);
   }
 
   if (recorder != nullptr) {
@@ -100,6 +137,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>(
         "/estimate", 64, "/estimate_pose", codec::PoseInFrameCodec::schema_name(), codec::PoseInFrameCodec::json_schema(),
         &codec::PoseInFrameCodec::encode));
+    if (avoidance_task_) avoidance_task_->record_to(&recorder->add_topic<msg::AvoidanceStatus>("/avoidance", 64));
     auto& rate_topic = recorder->add_topic<msg::RateThrustCommand>("/rate_command", 32);
     if (controller_) controller_->record_to(&rate_topic);
     if (mpc_) mpc_->record_to(&rate_topic);
@@ -122,6 +160,16 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*mission_);
   if (tag_task_) runtime.add(*tag_task_);
   if (gap_task_) runtime.add(*gap_task_);
+  // The detector before the avoidance: in lockstep a packet's command is out in the same tick.
+  if (event_task_) runtime.add(*event_task_);
+  if (avoidance_task_) runtime.add(*avoidance_task_);
+}
+
+std::map<std::string, const Histogram*> FlightGraph::latencies() const {
+  std::map<std::string, const Histogram*> out{
+      {"imu_to_motor", &imu_to_motor_ns}, {"imu_to_estimate", &imu_to_estimate_ns}, {"imu_to_command", &imu_to_command_ns}};
+  if (avoidance_task_) out.emplace("events_to_command", &events_to_command_ns);
+  return out;
 }
 
 std::vector<const ChannelBase*> FlightGraph::channels() const { return channels_.list(); }

@@ -5,12 +5,16 @@
 //                                     └─imu────────────────────────────────────────→ rate_loop
 //                                              ekf ─estimate→ mission ─reference→ controller
 //   frames → tag_detector ─pad→ mission (landing);  frames → gap_detector ─pose→ ekf (gap, camera mode)
+//   event packets → event_detector ─obstacles→ avoidance ─rate/thrust→ rate_loop (dodge: the overlay)
+//                                              avoidance ─status→ mission
 //
 // Which optional parts exist is the mission kit's answer (MissionKit::needs), never its name.
 // All channels and pipelines are allocated here, once; tasks hold references. The world around it
 // (plant + scorer in sim, the log in replay, drivers onboard) binds the driver interfaces and may
 // observe the mission's references and modes through extra channels.
 #pragma once
+#include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,7 +25,9 @@
 #include "core/recorder.hpp"
 #include "core/runtime.hpp"
 #include "drivers/interfaces.hpp"
+#include "tasks/avoidance_task.hpp"
 #include "tasks/controller_task.hpp"
+#include "tasks/event_detector_task.hpp"
 #include "tasks/mpc_task.hpp"
 #include "tasks/ekf_task.hpp"
 #include "tasks/gap_detector_task.hpp"
@@ -48,6 +54,11 @@ class FlightGraph {
     Channel<msg::TargetDetection>* detection_observer = nullptr;
     // Gap in camera mode: the forward camera's frames (`frames`) and an observer of the gap poses.
     Channel<msg::PoseMeasurement>* gap_pose_observer = nullptr;
+    // Dodge: the event cameras' packets — [0] alone for the vehicle's mono camera, [0] and [1] for
+    // its vertical stereo rig (top, bottom) — and observers of the detections and the avoidance.
+    std::array<Channel<msg::EventPacket>*, EventDetectorTask::kMaxCameras> event_packets{};
+    Channel<msg::ObstacleDetection>* obstacle_observer = nullptr;
+    Channel<msg::AvoidanceStatus>* avoidance_observer = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const FlightConfig& cfg, Bindings bindings, Recorder* recorder);
@@ -59,10 +70,17 @@ class FlightGraph {
   Histogram imu_to_motor_ns;       // IMU sample entering sensor_io → motor command written
   Histogram imu_to_estimate_ns;    // … → estimate published by the EKF
   Histogram imu_to_command_ns;     // … → rate/thrust command published by the controller
+  Histogram events_to_command_ns;  // event packet's last event → avoidance rate command
+  // The pipelines' latency histograms by summary name (latency_us), those that exist in this graph.
+  std::map<std::string, const Histogram*> latencies() const;
   const MpcTask* mpc() const { return mpc_.get(); }
   const TagDetectorTask* tag_detector() const { return tag_task_.get(); }
   const GapDetectorTask* gap_detector() const { return gap_task_.get(); }
   const EkfTask& ekf_task() const { return *ekf_task_; }
+  const EventDetectorTask* event_detector() const { return event_task_.get(); }
+  const AvoidanceTask* avoidance() const { return avoidance_task_.get(); }
+  // The event cameras the detector runs on (empty without one).
+  const std::vector<msg::CameraDescription>& event_cameras() const { return event_cameras_; }
 
  private:
   ChannelSet channels_;
@@ -80,6 +98,9 @@ class FlightGraph {
   std::unique_ptr<TagDetectorTask> tag_task_;
   std::unique_ptr<perception::GapDetector> gap_detector_;
   std::unique_ptr<GapDetectorTask> gap_task_;
+  std::vector<msg::CameraDescription> event_cameras_;
+  std::unique_ptr<EventDetectorTask> event_task_;
+  std::unique_ptr<AvoidanceTask> avoidance_task_;
 };
 
 }  // namespace swiftlet::tasks

@@ -22,6 +22,8 @@ struct MissionNeeds {
   bool tag_detector = false;  // down-camera frames → tag detector → mission (F.2.2)
   bool rangefinder = false;   // range samples → mission
   bool gap_detector = false;  // forward-camera frames → gap detector → EKF (A.3.1)
+  bool event_detector = false;  // event packets → asynchronous event detector (D.3.1)
+  bool avoidance = false;       // its detections → obstacle avoidance → rate loop (D.3.2, the Dodge overlay)
 };
 
 struct MissionKit {
@@ -35,7 +37,8 @@ struct MissionKit {
   // Reads the data files the parameters name; `report(key, what)` with top-level keys.
   void (*prepare)(FlightConfig& cfg, const std::string& base_dir, const ParamReport& report) = nullptr;
   // The detector sections it reads beyond the common ones ("gap", "gap_detector", "gap_pose",
-  // "tag_detector", "tag_pose"); another mission's keys are errors, not silently ignored.
+  // "tag_detector", "tag_pose", "event_detector", "stereo_match", "avoidance"); another mission's
+  // keys are errors, not silently ignored.
   std::span<const char* const> sections = {};
 };
 

@@ -1,22 +1,36 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/mission_task.hpp"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
   estimate_in_.pop_latest(estimate_);
-  size_t n_det = 0, n_range = 0;
+  size_t n_det = 0, n_range = 0, n_avoid = 0;
   if (sensors_.detections != nullptr) {
     while (n_det < kMaxPerStep && sensors_.detections->pop(detections_[n_det])) ++n_det;
   }
   if (sensors_.range != nullptr) {
     while (n_range < kMaxPerStep && sensors_.range->pop(ranges_[n_range])) ++n_range;
   }
-  const mission::Mission::Output o = mission_.step(
-      {.estimate = estimate_, .detections = {detections_.data(), n_det}, .ranges = {ranges_.data(), n_range}},
-      tick.now_ns);
+  if (sensors_.avoidance != nullptr) {
+    msg::AvoidanceStatus a;
+    while (sensors_.avoidance->pop(a)) {
+      if (n_avoid == kMaxPerStep) {  // keep the newest kMaxPerStep, in order
+        std::move(avoidance_.begin() + 1, avoidance_.end(), avoidance_.begin());
+        --n_avoid;
+      }
+      avoidance_[n_avoid++] = a;
+    }
+  }
+  const mission::Mission::Output o = mission_.step({.estimate = estimate_,
+                                                    .detections = {detections_.data(), n_det},
+                                                    .ranges = {ranges_.data(), n_range},
+                                                    .avoidance = {avoidance_.data(), n_avoid}},
+                                                   tick.now_ns);
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", ns_to_s(tick.now_ns), msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
   msg::MissionStatus status;

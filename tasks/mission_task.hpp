@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // mission, 50 Hz: the state machine of the configured mission (mission::Mission) on the newest
 // estimate; publishes the reference segment to follow and the mode. Transitions are logged.
-// Optional inputs (landing): target detections and rangefinder samples, all handed in order to
-// the mission's step.
+// Optional inputs (landing: target detections and rangefinder samples; dodge: the avoidance's
+// status), all handed in order to the mission's step.
 #pragma once
 #include <array>
 #include <vector>
@@ -30,6 +30,7 @@ class MissionTask final : public Task {
   struct SensorInputs {
     Channel<msg::TargetDetection>* detections = nullptr;
     Channel<msg::RangeSample>* range = nullptr;
+    Channel<msg::AvoidanceStatus>* avoidance = nullptr;
   };
   MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out, SensorInputs sensors)
       : mission_(mission), estimate_in_(estimate), reference_out_(std::move(out.reference)),
@@ -54,6 +55,8 @@ class MissionTask final : public Task {
   static constexpr size_t kMaxPerStep = 32;
   std::array<msg::TargetDetection, kMaxPerStep> detections_;
   std::array<msg::RangeSample, kMaxPerStep> ranges_;
+  // The avoidance reports ~1 kHz: only the newest few matter; older ones are drained unseen.
+  std::array<msg::AvoidanceStatus, kMaxPerStep> avoidance_;
 };
 
 }  // namespace swiftlet::tasks

@@ -14,10 +14,15 @@ void RateLoopTask::step(const Tick& tick) {
   // The flow of a sample ends at the motor command that used the rate command it caused; the
   // gyro read directly here is covered by the imu_to_motor histogram instead (one flow per id).
   if (in_.command.pop_latest(command_)) trace_stage(stage_motor_, command_.header.trace_id);
+  if (in_.avoidance != nullptr && in_.avoidance->pop_latest(avoidance_)) {
+    trace_stage(stage_motor_, avoidance_.header.trace_id);
+  }
+  const bool overlay = in_.avoidance != nullptr && avoidance_.armed && avoidance_.header.stamp_ns > 0 &&
+                       tick.now_ns - avoidance_.header.stamp_ns <= kAvoidanceHold;
   in_.estimate.pop_latest(estimate_);
   const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
   const double dt_s = tick.dt_ns > 0 ? ns_to_s(tick.dt_ns) : 1e-3;
-  msg::MotorCommand out = controller_.step(command_, omega_B, dt_s);
+  msg::MotorCommand out = controller_.step(overlay ? avoidance_ : command_, omega_B, dt_s);
   out.header.stamp_ns = tick.now_ns;
   out.header.seq = seq_++;
   continue_trace(out.header, imu_.header);

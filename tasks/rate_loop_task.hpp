@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // rate_loop, 1 kHz, highest flight priority: newest gyro sample + newest rate/thrust command →
 // body-rate LQR + allocation (control::RateController, E.9–E.12) → MotorSink. Records the
-// imu→motor latency. Keeps flying the last command if the outer loop goes quiet.
+// imu→motor latency. Keeps flying the last command if the outer loop goes quiet. With an avoidance
+// input (the Dodge overlay, tasks/avoidance_task.hpp) its commands pre-empt the controller's for
+// as long as they keep coming: one younger than kAvoidanceHold is flown instead.
 #pragma once
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
@@ -24,7 +26,11 @@ class RateLoopTask final : public Task {
     Channel<msg::ImuSample>& imu;
     Channel<msg::RateThrustCommand>& command;
     Channel<msg::StateEstimate>& estimate;  // for the gyro bias
+    Channel<msg::RateThrustCommand>* avoidance = nullptr;  // the overlay's commands, or none
   };
+  // The avoidance task publishes on every obstacle update (~1 kHz while the overlay is on); a
+  // controller period without one hands the vehicle back.
+  static constexpr int64_t kAvoidanceHold = 10 * kNsPerMs;
   RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors, Histogram& imu_to_motor_ns);
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
@@ -38,6 +44,7 @@ class RateLoopTask final : public Task {
   Histogram& latency_;
   msg::ImuSample imu_;
   msg::RateThrustCommand command_;
+  msg::RateThrustCommand avoidance_;
   msg::StateEstimate estimate_;
   uint64_t seq_ = 0;
   const uint16_t stage_motor_ = trace_name(kStageMotorCommand);

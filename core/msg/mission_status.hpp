@@ -10,6 +10,9 @@ namespace swiftlet::msg {
 enum class MissionMode : uint8_t {
   Idle = 0, Takeoff, Hover, Explore, Track, Land, Landed, GapApproach, GapTraverse, Recover,
   Fold, Unfold, Failsafe,
+  FlyToGoal,  // straight to a goal at a set speed (App. D's fly-to-goal scenario)
+  Dodge,      // the avoidance overlay pre-empts the mode below it (DESIGN §3)
+  kLast = Dodge,
 };
 
 inline const char* to_string(MissionMode m) {
@@ -27,6 +30,8 @@ inline const char* to_string(MissionMode m) {
     case MissionMode::Fold: return "Fold";
     case MissionMode::Unfold: return "Unfold";
     case MissionMode::Failsafe: return "Failsafe";
+    case MissionMode::FlyToGoal: return "FlyToGoal";
+    case MissionMode::Dodge: return "Dodge";
   }
   return "?";
 }

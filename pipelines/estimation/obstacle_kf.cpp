@@ -119,8 +119,9 @@ void ObstacleTracker::prune(int64_t t_ns) {
   }
 }
 
-int ObstacleTracker::update(int64_t t_ns, std::span<const Eigen::Vector3d> centers_W) {
+int ObstacleTracker::update(int64_t t_ns, std::span<const Eigen::Vector3d> centers_W, std::span<int> track_of) {
   prune(t_ns);
+  for (int& k : track_of) k = -1;
   constexpr int kMaxDetections = 16;
   const int m = static_cast<int>(std::min<size_t>(centers_W.size(), kMaxDetections));
   dropped_ += centers_W.size() - static_cast<size_t>(m);
@@ -147,6 +148,7 @@ int ObstacleTracker::update(int64_t t_ns, std::span<const Eigen::Vector3d> cente
     }
     if (bi < 0) break;
     track_used[bi] = det_used[bj] = true;
+    if (static_cast<size_t>(bj) < track_of.size()) track_of[bj] = bi;
     kf_[bi].update(centers_W[bj], t_ns);
     last_seen_[bi] = t_ns;
     ++updates_[bi];
@@ -158,6 +160,7 @@ int ObstacleTracker::update(int64_t t_ns, std::span<const Eigen::Vector3d> cente
       ++dropped_;
       continue;
     }
+    if (static_cast<size_t>(j) < track_of.size()) track_of[j] = n_;
     kf_[n_].init(centers_W[j], t_ns);
     id_[n_] = next_id_++;
     last_seen_[n_] = t_ns;

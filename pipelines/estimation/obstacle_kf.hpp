@@ -82,8 +82,10 @@ class ObstacleTracker {
 
   explicit ObstacleTracker(const ObstacleKfParams& params = {});
   // The obstacle centres in W detected at t_ns (one detection message). Returns how many started
-  // new tracks; detections beyond free track slots are counted in dropped().
-  int update(int64_t t_ns, std::span<const Eigen::Vector3d> centers_W);
+  // new tracks; detections beyond free track slots are counted in dropped(). When given (at least
+  // centers_W.size() long), track_of[j] is the index of the track detection j updated or started,
+  // -1 if it was dropped; valid until the next update() or prune().
+  int update(int64_t t_ns, std::span<const Eigen::Vector3d> centers_W, std::span<int> track_of = {});
   // Drops tracks unseen for max_age_s at t_ns (update() does it too).
   void prune(int64_t t_ns);
 

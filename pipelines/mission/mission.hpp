@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/msg/avoidance_status.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/range_sample.hpp"
 #include "core/msg/target_detection.hpp"
@@ -23,11 +24,13 @@ class Mission {
     bool done = false;
   };
   // Everything a step sees, as one value: the newest estimate and what the mission's sensors
-  // delivered since the last step, oldest first (landing: pad detections, rangefinder).
+  // delivered since the last step, oldest first (landing: pad detections, rangefinder; dodge:
+  // the avoidance's status updates).
   struct Inputs {
     const msg::StateEstimate& estimate;
     std::span<const msg::TargetDetection> detections = {};
     std::span<const msg::RangeSample> ranges = {};
+    std::span<const msg::AvoidanceStatus> avoidance = {};
   };
   virtual ~Mission() = default;
   virtual Output step(const Inputs& in, int64_t t_ns) = 0;

@@ -36,6 +36,8 @@ class ModeClock {
     entered_ns_ = t_ns;
     changed_ = true;
   }
+  // Overrides whether this step counts as a change (a new phase under the same mode is none).
+  void keep_changed(bool changed) { changed_ = changed; }
   msg::MissionMode mode() const { return mode_; }
   bool changed() const { return changed_; }
   int64_t entered_ns() const { return entered_ns_; }

@@ -18,6 +18,7 @@
 #include "core/runtime.hpp"
 #include "sim/landmark_visibility.hpp"
 #include "sim/pose_sensor.hpp"
+#include "sim/quadrotor_plant.hpp"
 #include "sim/scene_markers.hpp"
 #include "sim/scorers/metric_doc.hpp"
 #include "sim/scorers/scorer_task.hpp"
@@ -50,6 +51,10 @@ class MissionWorld {
   virtual ~MissionWorld() = default;
   // What the simulated VIO tracks (landmarks, occluding walls); empty: it never degrades.
   virtual LandmarkWorld vio_world() const { return {}; }
+  // Free rigid bodies the plant's Simbody world must hold (thrown objects) and what moves them
+  // after every plant step (attached once the plant exists); none by default.
+  virtual std::vector<FreeBodySpec> free_bodies() const { return {}; }
+  virtual PlantStepHook* plant_hook() { return nullptr; }
   // Sensor tasks of this world need the plant's truth (cameras, rangefinder).
   virtual bool needs_truth() const { return false; }
   // The scorer reads the mission's references (else no observer channel is filled).

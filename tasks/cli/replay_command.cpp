@@ -252,9 +252,7 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   const nlohmann::ordered_json metrics{{"identical", identical},
                                        {"max_abs_diff", std::isfinite(worst) ? nlohmann::ordered_json(worst) : nlohmann::ordered_json(nullptr)},
                                        {"topics", diff}};
-  const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
-                                                          {"imu_to_estimate", &flight.imu_to_estimate_ns},
-                                                          {"imu_to_command", &flight.imu_to_command_ns}};
+  const std::map<std::string, const Histogram*> latencies = flight.latencies();
   std::vector<const ChannelBase*> channels = flight.channels();
   channels.push_back(&imu_ch);
   channels.push_back(&pose_ch);

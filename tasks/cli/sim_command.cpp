@@ -112,9 +112,7 @@ int run_sim(const SimArgs& args) {
   }
   if (trace_writer && !trace_writer->close()) spdlog::error("{}/trace.json: incomplete", args.out_dir);
   const tasks::FlightGraph& flight = graph.flight();
-  const std::map<std::string, const Histogram*> latencies{{"imu_to_motor", &flight.imu_to_motor_ns},
-                                                          {"imu_to_estimate", &flight.imu_to_estimate_ns},
-                                                          {"imu_to_command", &flight.imu_to_command_ns}};
+  const std::map<std::string, const Histogram*> latencies = flight.latencies();
   auto summary = make_summary(info, metrics, *runtime, latencies, channels);
   if (const tasks::MpcTask* mpc = flight.mpc()) {
     const auto& st = mpc->stats();
@@ -133,6 +131,25 @@ int run_sim(const SimArgs& args) {
                                {"from_roi", st.from_roi},
                                {"detect_us", histogram_us(st.detect_ns)},
                                {"vio_poses_dropped", flight.ekf_task().vio_poses_dropped()}};
+  }
+  if (const tasks::EventDetectorTask* ev = flight.event_detector()) {
+    const auto& st = ev->stats();
+    summary["event_detector"] = {{"cameras", ev->cameras()},
+                                 {"packets", st.packets},
+                                 {"events", st.events},
+                                 {"detections", st.detections},
+                                 {"obstacles", st.obstacles},
+                                 {"stereo_matches", st.stereo_matches},
+                                 {"wrong_camera", st.wrong_camera},
+                                 {"process_us", histogram_us(st.process_ns)}};
+  }
+  if (const tasks::AvoidanceTask* av = flight.avoidance()) {
+    const auto& st = av->stats();
+    summary["avoidance"] = {{"detections", st.detections},
+                            {"no_estimate", st.no_estimate},
+                            {"obstacles", st.obstacles},
+                            {"commands", st.commands},
+                            {"activations", st.activations}};
   }
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};

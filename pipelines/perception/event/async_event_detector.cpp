@@ -118,12 +118,20 @@ void AsyncEventDetector::add_events(std::span<const msg::Event> events) {
   }
 }
 
+namespace {
+// The rotation nearest to M (through its quaternion). Re-anchoring multiplies every sample's M by
+// M_now^T: for an M_now off orthonormality by ε, M_now^T M_now is off by 2ε, so without this the
+// rounding error doubles at every re-anchoring and after ~40 of them (one dodge manoeuvre) the
+// reference is no rotation at all and every event lands off the image.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M) { return Eigen::Quaterniond(M).normalized().toRotationMatrix(); }
+}  // namespace
+
 void AsyncEventDetector::reanchor(const Eigen::Matrix3d& M_now, int64_t t_now_ns) {
   // New reference = the camera now: b_ref' = M_now^T b_ref, M' = M_now^T M for every sample.
-  const Eigen::Matrix3d D = M_now.transpose();
+  const Eigen::Matrix3d D = nearest_rotation(M_now).transpose();
   for (size_t k = 0; k < g_size_; ++k) {
     Gyro& g = gyro_[(g_head_ + k) % kGyroCapacity];
-    g.M = D * g.M;
+    g.M = nearest_rotation(D * g.M);
   }
   image_.clear();
   image_.set_epoch(t_now_ns - window_ns_);

@@ -141,6 +141,34 @@ TEST(AsyncDetector, WithoutReanchoringItLosesWhatTheCameraTurnedTo) {
   EXPECT_EQ(without.count_mismatches, without.steps_with_ball);
 }
 
+TEST(AsyncDetector, ThousandsOfReanchoringsKeepTheReferenceARotation) {
+  // A dodge manoeuvre turns the camera by tens of degrees within a second, so the reference is
+  // re-anchored dozens of times per throw. Each one multiplies the gyro samples' attitudes by the
+  // current one's inverse: were that a transpose of a matrix off orthonormality by ε, the error
+  // would double per re-anchoring and after ~40 of them every event would land off the image.
+  const msg::CameraDescription camera = qvga_camera();
+  AsyncEventDetector async(EventDetectorParams{}, camera);
+  msg::ImuSample imu;
+  msg::ObstacleDetection d;
+  std::vector<msg::Event> packet;
+  for (int k = 0; k <= 4000; ++k) {  // 4 s at 1 kHz, turning at ~5.4 rad/s for the first 3 s
+    const int64_t t = k * kMs;
+    imu.header.stamp_ns = t;
+    imu.omega_B = k < 3000 ? Eigen::Vector3d(1.3, 5.1, 0.7) : Eigen::Vector3d::Zero();
+    async.add_imu(imu);
+    packet.clear();
+    for (int j = 0; j < 20; ++j) {
+      packet.push_back(msg::Event{t + j * 40'000, static_cast<uint16_t>(40 + 12 * j), static_cast<uint16_t>(60 + 6 * j), 1});
+    }
+    async.add_events(packet);
+    async.detect(d);
+  }
+  EXPECT_GT(async.reanchors(), 1000u);
+  // Still since a second: every event of the window is on the image again.
+  EXPECT_EQ(d.events, async.events_in_window());
+  EXPECT_GT(d.events, 100u);
+}
+
 TEST(AsyncDetector, EvictsWhatLeavesTheWindowAndCountsWhatOverflows) {
   EventScene s;
   s.omega_C = Eigen::Vector3d(0.0, 3.0, 0.0);

@@ -10,7 +10,9 @@
 #include <new>
 
 #include "../../support/count_allocations.hpp"
+#include "core/msg/time.hpp"
 #include "pipelines/planning/min_volume_ellipsoid.hpp"
+#include "pipelines/planning/obstacle_avoidance.hpp"
 #include "pipelines/planning/potential_field.hpp"
 
 
@@ -40,6 +42,31 @@ TEST(AvoidanceNoAlloc, FitDistanceAndStepAllocateNothing) {
   EXPECT_EQ(after - before, 0);
   EXPECT_GT(sink, 0.0);
   EXPECT_GT(out.F_r_W.norm(), 0.0);  // the step did real work
+}
+
+// The whole pipeline the dodge task runs per detection: three balls tracked at 1 kHz.
+TEST(AvoidanceNoAlloc, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
+  ObstacleAvoidance avoidance{ObstacleAvoidanceParams{}};
+  std::array<ObstacleInW, 3> seen;
+  double sink = 0.0;
+  auto frame = [&](int k) {
+    const int64_t t = k * kNsPerMs;
+    for (size_t i = 0; i < seen.size(); ++i) {
+      const Eigen::Vector3d c(3.0 - 0.007 * k, 0.5 * static_cast<double>(i) - 0.5, 1.5);
+      seen[i].p_W = c;
+      for (int j = 0; j < 6; ++j) seen[i].points_W[static_cast<size_t>(j)] = c + 0.1 * Eigen::Vector3d::Unit(j / 2) * (j % 2 ? 1 : -1);
+    }
+    avoidance.add_detection(t, seen);
+    AvoidanceInput in;
+    in.t_ns = t;
+    in.p_WB = in.p_ref_W = Eigen::Vector3d(0, 0, 1.5);
+    sink += avoidance.step(in).v_cmd_W.norm();
+  };
+  for (int k = 1; k <= 10; ++k) frame(k);
+  const long before = ::swiftlet::testing::allocations();
+  for (int k = 11; k <= 200; ++k) frame(k);
+  EXPECT_EQ(::swiftlet::testing::allocations() - before, 0);
+  EXPECT_GT(sink, 0.0);
 }
 
 }  // namespace

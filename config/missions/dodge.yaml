@@ -1,0 +1,48 @@
+# `swiftlet sim dodge` (App. D): the 860 g dodging quadrotor hovers (or, with
+# dodge.scenario=fly_to_goal, flies to a goal 8 m ahead at 1.5 m/s) while balls are thrown at it
+# from 4 m ahead; its forward event camera sees them, the asynchronous detector finds them per
+# event packet and the potential-field avoidance dodges. dodge.enabled=false is the baseline: the
+# same throws, no avoidance. event_camera.stereo=true flies the vertical stereo rig (D.3.3).
+mission: dodge
+vehicle_file: dodge_860g
+duration_s: 20.0
+dodge:
+  enabled: true
+  scenario: hover
+  idle_s: 0.5
+  takeoff_height_m: 1.5
+  takeoff_time_s: 2.0
+  settle_s: 0.5
+  hover_s: 5.0
+  goal_offset_m: [8.0, 0.0, 0.0]
+  speed_mps: 1.5
+  ramp_s: 0.5
+  final_hover_s: 1.0
+event_detector:
+  obstacle_size_m: 0.20    # the thrown ball's diameter: monocular depth from its known size (D.7)
+  max_depth_m: 5.0         # D.3.4 cut at 1.5 m on its SEEM1; our emulated camera sees the ball from its launch at 4 m
+avoidance:
+  field:
+    k_r0: 1.5              # the tuning of tests/unit/planning (1.0) on the thesis' 0.1 s lag; the flown
+    eta0_m: 3.0            # vehicle lags more: 20 seeds at 7 m/s with 1.0 / 2.0 m hit 3 of 18, these 0
+event_camera:
+  dt_max_s: 0.001          # a render at least every millisecond: events reach the detector <= 1 ms old, as a driver's packets
+throw:
+  count: 3
+  object: ball
+  speed_mps: 7.0
+  first_s: 3.5             # the hover has begun (idle 0.5 + take-off 2 + settle 0.5 s)
+  interval_s: 1.5
+  distance_m: 4.0
+  elevation_deg: 10.0
+  azimuth_deg: 0.0
+  azimuth_spread_deg: 15.0
+  lead: true               # flying to the goal, aim where the vehicle will be
+plant:
+  p0_W: [0.0, 0.0, 0.0]
+  yaw0_rad: 0.0
+pose_sensor:
+  rate_hz: 30.0
+  latency_s: 0.020
+  sigma_p_m: 0.005
+  sigma_q_rad: 0.005

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: Apache-2.0
+// World of `dodge` (App. D): a textured ground under a bright sky, objects thrown at the vehicle
+// as free bodies of the plant's Simbody world (ThrownObjects, `throw.*`), and the vehicle's event
+// camera(s) rendering it all into events (`event_camera.*`: mono, or the vertical stereo rig with
+// `event_camera.stereo=true`). Scored on hits and on the detector's accuracy and latency.
+#include <array>
+
+#include "sim/missions/sim_kit.hpp"
+#include "sim/render/surfaces.hpp"
+#include "sim/scorers/dodge_scorer_task.hpp"
+#include "sim/sim_event_camera_task.hpp"
+#include "sim/thrown_objects.hpp"
+#include "pipelines/mission/dodge_mission.hpp"
+
+namespace swiftlet::sim {
+
+namespace {
+
+class DodgeWorld final : public MissionWorld {
+ public:
+  DodgeWorld(SimConfig& cfg, uint64_t seed)
+      : cfg_(cfg), seed_(seed), objects_(cfg.throws, stream_seed(seed, 6)),
+        cameras_(event_cameras(cfg.vehicle().event_camera, cfg.event_camera.stereo)) {
+    add_ground(scene_, cfg.ground);
+  }
+  std::vector<FreeBodySpec> free_bodies() const override { return objects_.bodies(); }
+  PlantStepHook* plant_hook() override { return &objects_; }
+  bool needs_truth() const override { return true; }
+  bool observes_reference() const override { return false; }
+  void bind(WorldContext& ctx) override {
+    std::array<Channel<msg::EventPacket>*, 2> out{};
+    for (size_t i = 0; i < cameras_.size(); ++i) {
+      // 32 packets: 32 ms of a busy camera, far more than one flight tick.
+      out[i] = &ctx.channels.make<msg::EventPacket>("sim_event_camera->event_detector." + std::to_string(i), 32);
+      ctx.bindings.event_packets[i] = out[i];
+    }
+    camera_task_ = std::make_unique<SimEventCameraTask>(scene_, &objects_, cameras_, cfg_.event_camera,
+                                                        stream_seed(seed_, 3), *ctx.truth_sensors,
+                                                        std::span(out.data(), cameras_.size()));
+    detections_ = &ctx.channels.make<msg::ObstacleDetection>("event_detector->scorer", 64);
+    ctx.bindings.obstacle_observer = detections_;
+  }
+  void add_to(RuntimeBase& runtime) override { runtime.add(*camera_task_); }
+  size_t moving_objects(int64_t t_ns, std::span<SceneObjectPose> out) const override {
+    size_t n = 0;
+    for (int i = 0; i < objects_.count() && n < out.size(); ++i) {
+      const ThrownObject& o = objects_.object(i);
+      SceneObjectPose& p = out[n++];
+      const Eigen::Isometry3d T = objects_.pose_at(i, t_ns);
+      p.id = static_cast<uint16_t>(i);
+      p.shape = o.shape == ThrownShape::Ball ? SceneObjectPose::Shape::Sphere : SceneObjectPose::Shape::Cube;
+      p.p_W = T.translation();
+      p.q_W = Eigen::Quaterniond(T.linear());
+      p.size_m = 2.0 * o.half_size_m;
+      p.rgba = {0.9f, 0.3f, 0.1f, 1.0f};
+    }
+    return n;
+  }
+  std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
+    const bool avoidance = cfg_.flight.mission_as<mission::DodgeMissionParams>().enabled;
+    return std::make_unique<DodgeScorerTask>(
+        DodgeScorerTask::Inputs{ctx.truth, ctx.status, *detections_}, objects_, cameras_.front(),
+        cfg_.flight.event_detector.max_depth_m, cfg_.event_camera.stereo, avoidance, s_to_ns(cfg_.duration_s), ctx.stop);
+  }
+
+ private:
+  const SimConfig& cfg_;
+  uint64_t seed_;
+  Scene scene_;
+  ThrownObjects objects_;
+  std::vector<msg::CameraDescription> cameras_;
+  std::unique_ptr<SimEventCameraTask> camera_task_;
+  Channel<msg::ObstacleDetection>* detections_ = nullptr;
+};
+
+}  // namespace
+
+namespace kits {
+extern const SimKit dodge;
+constexpr const char* kDodgeSections[] = {"ground", "event_camera", "throw"};
+const SimKit dodge{"dodge",
+                   [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
+                     return std::make_unique<DodgeWorld>(cfg, seed);
+                   },
+                   &DodgeScorerTask::metric_docs, kDodgeSections};
+}  // namespace kits
+
+}  // namespace swiftlet::sim
