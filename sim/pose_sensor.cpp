@@ -10,10 +10,10 @@
 
 namespace swiftlet::sim {
 
-PoseSensor::PoseSensor(const PoseSensorParams& params, uint64_t seed)
-    : params_(params), rng_(seed), latency_ns_(s_to_ns(params.latency_s)) {
+PoseSensor::PoseSensor(const msg::PoseSensorSpec& spec, const VioDegradationParams& degradation, uint64_t seed)
+    : spec_(spec), degradation_(degradation), rng_(seed), latency_ns_(s_to_ns(spec.latency_s)) {
   // Captures in flight at once: latency / period, plus margin for a late pop.
-  const auto n = static_cast<size_t>(std::ceil(params.latency_s * params.rate_hz)) + 4;
+  const auto n = static_cast<size_t>(std::ceil(spec.latency_s * spec.rate_hz)) + 4;
   ring_.resize(n);
 }
 
@@ -28,11 +28,11 @@ bool PoseSensor::track(const PlantState& s) {
   const double dt = vio_.captures > 1 ? ns_to_s(s.t_ns - last_capture_ns_) : 0.0;
   last_capture_ns_ = s.t_ns;
   if (vio_.captures == 1) last_seen_ns_ = s.t_ns;  // tracking starts with the first capture
-  if (any_landmark_in_view(camera_, s.p_WB, s.q_WB, params_.landmark_min_depth_m, world_)) {
+  if (any_landmark_in_view(camera_, s.p_WB, s.q_WB, degradation_.landmark_min_depth_m, world_)) {
     degraded_ = false;
     last_seen_ns_ = s.t_ns;
     // Features again: velocity is observable and re-converges, the position offset is not.
-    const double decay = std::exp(-dt / params_.recovery_tau_s);
+    const double decay = std::exp(-dt / degradation_.recovery_tau_s);
     drift_v_W_ *= decay;
     vio_.drift_W += drift_v_W_ * dt;
     vio_.max_drift_m = std::max(vio_.max_drift_m, vio_.drift_W.norm());
@@ -45,13 +45,13 @@ bool PoseSensor::track(const PlantState& s) {
   vio_.degraded_s += dt;
   degraded_for_s_ += dt;
   // The VIO's own covariance grows with the drift's spread (σ T^1.5/√3 for a velocity random walk).
-  const double spread = params_.drift_rw_mps_per_sqrt_s * std::pow(degraded_for_s_, 1.5) / std::sqrt(3.0);
+  const double spread = degradation_.drift_rw_mps_per_sqrt_s * std::pow(degraded_for_s_, 1.5) / std::sqrt(3.0);
   drift_sigma_m_ = std::max(drift_sigma_m_, spread);
   const double nx = normal_(rng_), ny = normal_(rng_), nz = normal_(rng_);
-  drift_v_W_ += params_.drift_rw_mps_per_sqrt_s * std::sqrt(dt) * Eigen::Vector3d(nx, ny, nz);
+  drift_v_W_ += degradation_.drift_rw_mps_per_sqrt_s * std::sqrt(dt) * Eigen::Vector3d(nx, ny, nz);
   vio_.drift_W += drift_v_W_ * dt;
   vio_.max_drift_m = std::max(vio_.max_drift_m, vio_.drift_W.norm());
-  if (ns_to_s(s.t_ns - last_seen_ns_) >= params_.lost_after_s) {
+  if (ns_to_s(s.t_ns - last_seen_ns_) >= degradation_.lost_after_s) {
     vio_.track_lost = true;
     vio_.lost_at_ns = s.t_ns;
     return false;
@@ -66,7 +66,7 @@ void PoseSensor::observe(const PlantState& s) {
   }
   // Capture times on the grid t_first + k / rate, computed from k so rounding never accumulates.
   const auto next_ns = t_first_ns_ + std::llround(static_cast<double>(n_captures_) * 1e9 /
-                                                  params_.rate_hz);
+                                                  spec_.rate_hz);
   if (s.t_ns < next_ns) return;
   ++n_captures_;
   if (landmarks_) {
@@ -76,8 +76,8 @@ void PoseSensor::observe(const PlantState& s) {
       return;
     }
   }
-  const double gain = degraded_ ? params_.degraded_noise_gain : 1.0;
-  const double sigma_p = gain * params_.sigma_p_m, sigma_q = gain * params_.sigma_q_rad;
+  const double gain = degraded_ ? degradation_.degraded_noise_gain : 1.0;
+  const double sigma_p = gain * spec_.sigma_p_m, sigma_q = gain * spec_.sigma_q_rad;
 
   msg::PoseMeasurement z;
   z.header.stamp_ns = s.t_ns;

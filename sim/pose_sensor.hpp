@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // VIO-like pose sensor: captures the true pose at rate_hz, adds position noise and a small
 // body-frame rotation-vector attitude noise, and releases each capture latency_s after it was
-// taken, stamped with the capture time (the EKF handles the delay). Fixed-capacity ring: nothing
-// is allocated after construction; when full the oldest capture is dropped.
+// taken, stamped with the capture time (the EKF handles the delay); those four are the vehicle's
+// (msg::PoseSensorSpec). Fixed-capacity ring: nothing is allocated after construction; when full
+// the oldest capture is dropped.
 //
 // With landmarks (set_world: the PAMPC missions' points of interest and light spots, B.5.2) the
 // VIO needs one of them in the camera image to track. While none is in view it is degraded:
@@ -14,7 +15,7 @@
 // expected spread, as a VIO's covariance would, so the EKF follows the drifting VIO rather than
 // gating it. After lost_after_s without any landmark the track is lost for good: no more poses
 // (the EKF dead-reckons on the IMU). Without landmarks the sensor behaves, and draws noise, as
-// before.
+// before. These are the world's (VioDegradationParams, the mission's `vio:`).
 #pragma once
 #include <cstdint>
 #include <random>
@@ -22,17 +23,16 @@
 
 #include "core/msg/camera.hpp"
 #include "core/msg/pose_measurement.hpp"
+#include "core/msg/pose_sensor_spec.hpp"
 #include "sim/landmark_visibility.hpp"
 #include "sim/plant_state.hpp"
 
 namespace swiftlet::sim {
 
-struct PoseSensorParams {
-  double rate_hz = 30.0;
-  double latency_s = 0.020;
-  double sigma_p_m = 0.005;
-  double sigma_q_rad = 0.005;
-  // VIO degradation; only when the simulator gives the sensor landmarks.
+// How the VIO degrades in the world (the mission's `vio:` section; only when the simulator gives
+// the sensor landmarks). The sensor's own rate, latency and noise are the vehicle's
+// (msg::PoseSensorSpec, config/vehicles/*.yaml `pose_sensor:`).
+struct VioDegradationParams {
   double landmark_min_depth_m = 0.3;     // nearer than this along the optical axis: not trackable
   double degraded_noise_gain = 4.0;      // noise (and reported sigma) factor while degraded
   double drift_rw_mps_per_sqrt_s = 0.3;  // drift velocity random walk while degraded
@@ -43,10 +43,6 @@ struct PoseSensorParams {
   double takeoff_pad_ahead_m = 0.45;
 
   template <class V> void visit(V& v) {
-    v.num("rate_hz", rate_hz, 0.1, 1000.0, "capture rate, Hz");
-    v.num("latency_s", latency_s, 0.0, 1.0, "delay from capture to delivery, s");
-    v.num("sigma_p_m", sigma_p_m, 0.0, 10.0, "position noise 1-sigma per axis, m");
-    v.num("sigma_q_rad", sigma_q_rad, 0.0, 1.0, "attitude noise 1-sigma per axis, rad");
     v.num("landmark_min_depth_m", landmark_min_depth_m, 0.0, 100.0,
           "landmarks nearer than this along the optical axis are not tracked, m");
     v.num("degraded_noise_gain", degraded_noise_gain, 1.0, 1000.0, "noise factor while no landmark is in view");
@@ -73,7 +69,7 @@ class PoseSensor {
     Eigen::Vector3d drift_W = Eigen::Vector3d::Zero();  // accumulated, persists
   };
 
-  PoseSensor(const PoseSensorParams& params, uint64_t seed);
+  PoseSensor(const msg::PoseSensorSpec& spec, const VioDegradationParams& degradation, uint64_t seed);
   // Landmarks the VIO tracks, seen by `camera` from the true pose. Call before the first observe.
   void set_world(const LandmarkWorld& world, const msg::CameraDescription& camera);
   void observe(const PlantState& s);  // captures when a capture time has been reached
@@ -84,7 +80,8 @@ class PoseSensor {
  private:
   bool track(const PlantState& s);  // VIO state at a capture; false: track lost, no output
 
-  PoseSensorParams params_;
+  msg::PoseSensorSpec spec_;
+  VioDegradationParams degradation_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   int64_t latency_ns_;

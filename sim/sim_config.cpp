@@ -2,6 +2,7 @@
 #include "sim/sim_config.hpp"
 
 #include <filesystem>
+#include <utility>
 
 #include "core/param_loader.hpp"
 #include "sim/missions/sim_kit.hpp"
@@ -78,26 +79,36 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
   }
   // Another mission's sections are named as such (the reader would only say "unknown key").
   const nlohmann::json known = params_to_json(out);
+  const auto section_origin = [&](const std::string& key) {
+    std::string origin = origins.where(key);
+    for (const auto& [path, set] : origins.overrides) {
+      if (path.rfind(key + ".", 0) == 0) origin = set;  // the --set that made the section
+    }
+    return origin;
+  };
   std::vector<std::string> foreign;
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     const std::string readers = known.contains(key) ? "" : readers_of(key);
     if (readers.empty()) continue;
-    std::string origin = origins.where(key);
-    for (const auto& [path, set] : origins.overrides) {
-      if (path.rfind(key + ".", 0) == 0) origin = set;  // the --set that made the section
-    }
-    errors.push_back(origin + ": key '" + key + "': mission '" + mission + "' does not read it (" +
+    errors.push_back(section_origin(key) + ": key '" + key + "': mission '" + mission + "' does not read it (" +
                      readers + " does)");
     foreign.push_back(key);
   }
   for (const auto& key : foreign) root.remove(key);
-  if (root["imu"]) {
-    errors.push_back(origins.where("imu") + ": key 'imu': the IMU is the vehicle's: its section is in config/vehicles/" +
-                     out.flight.vehicle_file + ".yaml (or --set vehicle.imu.KEY=VALUE)");
-    root.remove("imu");
+  // The sensors are the vehicle's (msg::VehicleDescription): their sections in a mission say where
+  // they belong, naming the vehicle file once the mission's vehicle_file has been read.
+  std::vector<std::pair<std::string, const char*>> vehicle_sensors;
+  for (const auto& [key, what] : {std::pair{"imu", "the IMU"}, std::pair{"pose_sensor", "the pose sensor"}}) {
+    if (!root[key]) continue;
+    vehicle_sensors.emplace_back(key, what);
+    root.remove(key);
   }
   read_params(root, origins, out, errors);
+  for (const auto& [key, what] : vehicle_sensors) {
+    errors.push_back(section_origin(key) + ": key '" + key + "': " + what + " is the vehicle's: its section is in " +
+                     "config/vehicles/" + out.flight.vehicle_file + ".yaml (or --set vehicle." + key + ".KEY=VALUE)");
+  }
   // A relative data file (track.file) is relative to the configuration file that names it.
   const std::string base_dir = std::filesystem::path(mission_file).parent_path().string();
   tasks::prepare_flight_config(out.flight, base_dir.empty() ? "." : base_dir, origins, errors);

@@ -55,7 +55,7 @@ struct SimConfig {
   tasks::FlightConfig flight;   // the mission, vehicle and flight graph
   double duration_s = 60.0;     // time limit in sim time
   PlantParams plant;
-  PoseSensorParams pose;
+  VioDegradationParams vio;     // how the pose sensor degrades here (the sensor is the vehicle's)
   PlatformParams platform;
   LandingPadParams pad;
   GroundParams ground;
@@ -75,7 +75,7 @@ struct SimConfig {
     flight.visit(v);
     v.num("duration_s", duration_s, 1.0, 3600.0, "sim-time limit of the run, s");
     v.section("plant", plant);
-    v.section("pose_sensor", pose);
+    v.section("vio", vio);
     if (reads("platform")) v.section("platform", platform);
     if (reads("pad")) v.section("pad", pad);
     if (reads("ground")) v.section("ground", ground);

@@ -25,7 +25,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   const msg::VehicleDescription& vehicle = cfg_.vehicle();
   plant_ = std::make_unique<QuadrotorPlant>(vehicle, cfg_.plant);
   imu_model_ = std::make_unique<ImuModel>(cfg_.vehicle().imu, stream_seed(seed, 1));
-  pose_sensor_ = std::make_unique<PoseSensor>(cfg_.pose, stream_seed(seed, 2));
+  pose_sensor_ = std::make_unique<PoseSensor>(vehicle.pose_sensor, cfg_.vio, stream_seed(seed, 2));
   const LandmarkWorld vio = world_->vio_world();
   if (vio.n_landmarks > 0) pose_sensor_->set_world(vio, vehicle.camera);
   imu_source_ = std::make_unique<drivers::ChannelImuSource>(plant_imu);

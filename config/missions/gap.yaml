@@ -41,8 +41,3 @@ position_controller:
   k_tilt: 12.0
   max_rate_radps: 15.0
   max_tilt_rad: 1.2
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.005
-  sigma_q_rad: 0.005

@@ -14,8 +14,3 @@ hover:
 plant:
   p0_W: [0.0, 0.0, 0.0]
   yaw0_rad: 0.0
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.01
-  sigma_q_rad: 0.01

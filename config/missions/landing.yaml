@@ -35,8 +35,3 @@ platform:                 # from (-12, 0) along +x: line; circle about (-12, 6);
 position_controller:
   drag_feedforward: true    # 0.14 m of lag at 4.2 m/s without it
   c_max_frac: 1.0           # landing_1kg has T/W 1.85 (18.2 m/s²): every bit of it to chase the pad
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.01
-  sigma_q_rad: 0.01

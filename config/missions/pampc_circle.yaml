@@ -27,8 +27,3 @@ mpc:
     c_max_frac: 0.87            # 17.1 of pampc_420g's 19.6 m/s²: keep torque authority (T/W ~2)
 position_controller:            # the fallback
   c_max_frac: 0.87
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.005
-  sigma_q_rad: 0.005

@@ -31,8 +31,3 @@ mpc:
     c_max_frac: 0.87
 position_controller:
   c_max_frac: 0.87
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.005
-  sigma_q_rad: 0.005

@@ -28,8 +28,3 @@ mpc:
     q_p: [500.0, 500.0, 5.0, 5.0]
 position_controller:
   c_max_frac: 0.87
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.005
-  sigma_q_rad: 0.005

@@ -16,8 +16,3 @@ track:
   file: ../../tests/data/trajectory_uzhfpv/indoor_forward_5_snapdragon_with_gt.txt
   start_s: 1.0
   track_s: 16.0
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.01
-  sigma_q_rad: 0.01

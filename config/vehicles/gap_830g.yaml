@@ -49,3 +49,8 @@ camera:                   # forward mvBlueFOX-MLC200w, 752×480, 180° lens (A.4
 imu:                      # its IMU: noise densities (the simulator samples them)
   sigma_acc_noise: 0.02   # m/s²/√Hz
   sigma_gyro_noise: 0.002 # rad/s/√Hz
+pose_sensor:              # its VIO-like pose source (the simulator draws its fixes from it)
+  rate_hz: 30.0           # Hz
+  latency_s: 0.020        # s, capture to delivery
+  sigma_p_m: 0.005        # m, 1-sigma per axis
+  sigma_q_rad: 0.005      # rad, 1-sigma per axis

@@ -13,6 +13,7 @@
 #include "core/msg/event_camera_rig.hpp"
 #include "core/msg/gravity.hpp"
 #include "core/msg/imu_noise.hpp"
+#include "core/msg/pose_sensor_spec.hpp"
 
 namespace swiftlet::msg {
 
@@ -59,6 +60,7 @@ struct VehicleDescription {
   CameraDescription camera;       // the navigation camera
   EventCameraRig event_camera;    // App. D's event cameras (mono, stereo pair); unused elsewhere
   ImuNoise imu;                   // the IMU's noise (the simulator samples it; an estimator may use it)
+  PoseSensorSpec pose_sensor;     // the VIO-like pose source: rate, latency, noise
 
   double total_mass_kg() const { return m_body_kg + 4.0 * (m_arm_kg + m_mot_kg + m_rot_kg); }
   // The largest mass-normalized collective thrust along z_B: four rotors at f_max, tilted rotors
@@ -105,6 +107,7 @@ struct VehicleDescription {
     v.section("camera", camera);
     v.section("event_camera", event_camera);
     v.section("imu", imu);
+    v.section("pose_sensor", pose_sensor);
   }
 };
 

@@ -23,8 +23,8 @@ struct PampcRoom {
 class PampcWorld final : public MissionWorld {
  public:
   PampcWorld(const SimConfig& cfg, PampcRoom room) : cfg_(cfg), room_(std::move(room)) {
-    if (cfg_.pose.takeoff_pad_ahead_m > 0.0) {
-      room_.landmarks.add_landmark(takeoff_pad_W(cfg_.plant.p0_W, cfg_.plant.yaw0_rad, cfg_.pose.takeoff_pad_ahead_m));
+    if (cfg_.vio.takeoff_pad_ahead_m > 0.0) {
+      room_.landmarks.add_landmark(takeoff_pad_W(cfg_.plant.p0_W, cfg_.plant.yaw0_rad, cfg_.vio.takeoff_pad_ahead_m));
     }
   }
   LandmarkWorld vio_world() const override { return room_.landmarks; }
@@ -32,7 +32,7 @@ class PampcWorld final : public MissionWorld {
     PampcScorerTask::Setup setup;
     setup.camera = cfg_.vehicle().camera;
     setup.world = room_.landmarks;
-    setup.min_depth_m = cfg_.pose.landmark_min_depth_m;
+    setup.min_depth_m = cfg_.vio.landmark_min_depth_m;
     setup.nominal_speed_mps = room_.nominal_speed_mps;
     setup.max_deviation_m += room_.extra_deviation_m;
     setup.time_limit_ns = s_to_ns(cfg_.duration_s);

@@ -72,7 +72,7 @@ struct SimKit {
   std::unique_ptr<MissionWorld> (*make)(SimConfig& cfg, uint64_t seed);
   // The metrics its scorer writes (`swiftlet metrics`, the README's glossary).
   MetricDocs (*metric_docs)();
-  // The world's sections it reads beyond plant, imu and pose_sensor ("platform", "pad",
+  // The world's sections it reads beyond plant and vio ("platform", "pad",
   // "landing_sim", "rangefinder", "fault", "ground", "render").
   std::span<const char* const> sections = {};
 };

@@ -60,14 +60,21 @@ TEST(BadInput, UnknownKeyInYamlNamesFileAndKey) {
 }
 
 TEST(BadInput, WrongTypeInYaml) {
-  const auto path = write_file("type.yaml", "mission: hover\nvehicle_file: foldable_580g\npose_sensor:\n  sigma_p_m: [1, 2]\n");
-  expect_bad_input("sim hover --config " + path.string(), "pose_sensor.sigma_p_m");
+  const auto path = write_file("type.yaml", "mission: hover\nvehicle_file: foldable_580g\nvio:\n  lost_after_s: [1, 2]\n");
+  expect_bad_input("sim hover --config " + path.string(), "vio.lost_after_s");
 }
 
 // Sensors are the vehicle's: an IMU section in a mission file says where it belongs.
 TEST(BadInput, ImuSectionInAMissionFileNamesTheVehicleFile) {
   const auto path = write_file("imu.yaml", "mission: hover\nvehicle_file: foldable_580g\nimu:\n  sigma_acc_noise: 0.1\n");
   expect_bad_input("sim hover --config " + path.string(), "config/vehicles/foldable_580g.yaml");
+}
+
+TEST(BadInput, PoseSensorSectionInAMissionFileNamesTheVehicleFile) {
+  const auto path = write_file("pose.yaml", "mission: hover\nvehicle_file: foldable_580g\npose_sensor:\n  sigma_p_m: 0.1\n");
+  expect_bad_input("sim hover --config " + path.string(), "config/vehicles/foldable_580g.yaml");
+  // A --set that addresses the mission's section instead of the vehicle's says so too.
+  expect_bad_input("sim hover --set pose_sensor.sigma_p_m=0.1", "--set vehicle.pose_sensor.KEY=VALUE");
 }
 
 TEST(BadInput, SyntaxErrorInYamlNamesLine) {

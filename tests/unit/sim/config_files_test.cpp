@@ -74,6 +74,32 @@ TEST(ConfigFiles, TheImuComesFromTheVehicleFile) {
   EXPECT_EQ(cfg.vehicle().imu.sigma_acc_noise, 0.05);
 }
 
+// The pose sensor is the vehicle's too: its rate, latency and noise come from the vehicle file
+// (`--set vehicle.pose_sensor.KEY`); how it degrades in the world is the mission's `vio:`.
+TEST(ConfigFiles, ThePoseSensorComesFromTheVehicleFile) {
+  for (const tasks::MissionKit* kit : tasks::mission_kits()) {
+    SimConfig cfg;
+    std::vector<std::string> errors;
+    ASSERT_TRUE(load_sim_config(kConfigDir, kit->name, "", {}, cfg, errors)) << kit->name;
+    YAML::Node vehicle;
+    std::string err;
+    ASSERT_TRUE(load_yaml_file(kConfigDir + "/vehicles/" + cfg.flight.vehicle_file + ".yaml", vehicle, err)) << err;
+    const YAML::Node file = vehicle["pose_sensor"];
+    ASSERT_TRUE(file) << cfg.flight.vehicle_file;
+    const msg::PoseSensorSpec& spec = cfg.vehicle().pose_sensor;
+    EXPECT_EQ(spec.rate_hz, file["rate_hz"].as<double>()) << kit->name;
+    EXPECT_EQ(spec.latency_s, file["latency_s"].as<double>()) << kit->name;
+    EXPECT_EQ(spec.sigma_p_m, file["sigma_p_m"].as<double>()) << kit->name;
+    EXPECT_EQ(spec.sigma_q_rad, file["sigma_q_rad"].as<double>()) << kit->name;
+  }
+  SimConfig cfg;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(load_sim_config(kConfigDir, "hover", "", {"vehicle.pose_sensor.sigma_p_m=0.02", "vio.lost_after_s=3"},
+                              cfg, errors));
+  EXPECT_EQ(cfg.vehicle().pose_sensor.sigma_p_m, 0.02);
+  EXPECT_EQ(cfg.vio.lost_after_s, 3.0);
+}
+
 TEST(ConfigFiles, EveryMissionFileIsAKnownMission) {
   for (const auto& entry : std::filesystem::directory_iterator(kConfigDir + "/missions")) {
     const std::string name = entry.path().stem().string();
@@ -155,6 +181,20 @@ TEST_F(StrictConfig, AnotherMissionsKeyIsNamedAsSuch) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_TRUE(has(e, "--set gap.roll_deg=45: key 'gap': mission 'hover' does not read it (gap does)")) << e[0];
   EXPECT_TRUE(has(errors_of("gap", "", {"fault.detection_gap_s=2"}), "(landing does)"));
+}
+
+// A vehicle's sensor section in a mission file (or a --set of it) says where the sensor is described.
+TEST_F(StrictConfig, SensorSectionsInAMissionAreTheVehicles) {
+  const auto f = write("pose.yaml", "mission: hover\nvehicle_file: foldable_580g\npose_sensor:\n  sigma_p_m: 0.1\n");
+  auto e = errors_of("hover", f);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(has(e, f + ": key 'pose_sensor': the pose sensor is the vehicle's: its section is in "
+                         "config/vehicles/foldable_580g.yaml (or --set vehicle.pose_sensor.KEY=VALUE)")) << e[0];
+  e = errors_of("gap", "", {"pose_sensor.sigma_p_m=0.1", "imu.sigma_acc_noise=0.1"});
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_TRUE(has(e, "--set pose_sensor.sigma_p_m=0.1: key 'pose_sensor': the pose sensor is the vehicle's: its "
+                     "section is in config/vehicles/gap_830g.yaml")) << e[0];
+  EXPECT_TRUE(has(e, "--set imu.sigma_acc_noise=0.1: key 'imu': the IMU is the vehicle's")) << e[1];
 }
 
 TEST_F(StrictConfig, EmptyOrOtherMissionsFileIsRefused) {

@@ -96,8 +96,8 @@ PlantState moving_state(int64_t t_ns) {
 }
 
 TEST(PoseSensor, RateLatencyAndNoise) {
-  PoseSensorParams p;
-  PoseSensor sensor(p, 3);
+  const msg::PoseSensorSpec p;
+  PoseSensor sensor(p, VioDegradationParams{}, 3);
   std::vector<int64_t> stamps;
   std::vector<double> ep, eq;
   const int64_t latency_ns = 20'000'000;
@@ -133,8 +133,7 @@ TEST(PoseSensor, RateLatencyAndNoise) {
 }
 
 TEST(PoseSensor, NothingBeforeLatencyAndDropsOldestWhenNotPolled) {
-  PoseSensorParams p;
-  PoseSensor sensor(p, 1);
+  PoseSensor sensor(msg::PoseSensorSpec{}, VioDegradationParams{}, 1);
   msg::PoseMeasurement z;
   sensor.observe(moving_state(0));
   EXPECT_FALSE(sensor.pop_ready(19'999'999, z));

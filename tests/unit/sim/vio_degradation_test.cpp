@@ -78,6 +78,12 @@ TEST(LandmarkVisibility, WallOccludesOnlyWhatIsBehindIt) {
   EXPECT_TRUE(any_landmark_in_view(cam, {0, 0, 1.5}, q, 0.3, aside));
 }
 
+// What the simulator hands the sensor: the vehicle's pose sensor and the mission's VIO degradation.
+struct SensorParams {
+  msg::PoseSensorSpec spec;
+  VioDegradationParams vio;
+};
+
 struct Recorded {
   std::vector<msg::PoseMeasurement> z;
   PoseSensor::VioStats stats;
@@ -85,8 +91,8 @@ struct Recorded {
 
 // 1 kHz for `seconds`, facing yaw(t); every delivered pose kept.
 template <class Yaw>
-Recorded run(const PoseSensorParams& p, uint64_t seed, const LandmarkWorld* world, double seconds, Yaw yaw) {
-  PoseSensor sensor(p, seed);
+Recorded run(const SensorParams& p, uint64_t seed, const LandmarkWorld* world, double seconds, Yaw yaw) {
+  PoseSensor sensor(p.spec, p.vio, seed);
   if (world != nullptr) sensor.set_world(*world, tilted_camera());
   Recorded r;
   msg::PoseMeasurement z;
@@ -99,9 +105,9 @@ Recorded run(const PoseSensorParams& p, uint64_t seed, const LandmarkWorld* worl
   return r;
 }
 
-PoseSensorParams no_pad() {
-  PoseSensorParams p;
-  p.takeoff_pad_ahead_m = 0.0;
+SensorParams no_pad() {
+  SensorParams p;
+  p.vio.takeoff_pad_ahead_m = 0.0;
   return p;
 }
 
@@ -113,29 +119,29 @@ TEST(VioDegradation, TracksWhileALandmarkIsInView) {
   EXPECT_FALSE(r.stats.track_lost);
   EXPECT_EQ(r.stats.drift_W, Eigen::Vector3d::Zero());
   EXPECT_GT(r.z.size(), 140u);
-  for (const auto& z : r.z) EXPECT_EQ(z.sigma_p_m, no_pad().sigma_p_m);
+  for (const auto& z : r.z) EXPECT_EQ(z.sigma_p_m, no_pad().spec.sigma_p_m);
 }
 
 TEST(VioDegradation, WithoutLandmarksInViewNoiseGrowsThenTrackIsLost) {
   LandmarkWorld world;
   world.add_landmark({-3.0, 0.0, 0.0});  // behind
-  const PoseSensorParams p = no_pad();
+  const SensorParams p = no_pad();
   const Recorded r = run(p, 3, &world, 5.0, [](double) { return 0.0; });
   EXPECT_TRUE(r.stats.track_lost);
-  EXPECT_NEAR(ns_to_s(r.stats.lost_at_ns), p.lost_after_s, 1.0 / p.rate_hz + 1e-9);
+  EXPECT_NEAR(ns_to_s(r.stats.lost_at_ns), p.vio.lost_after_s, 1.0 / p.spec.rate_hz + 1e-9);
   // Poses only until the loss, each reporting the inflated noise plus the drift's growing spread.
   ASSERT_FALSE(r.z.empty());
-  EXPECT_LT(ns_to_s(r.z.back().header.stamp_ns), p.lost_after_s);
-  EXPECT_NEAR(static_cast<double>(r.z.size()), p.lost_after_s * p.rate_hz, 1.0);
+  EXPECT_LT(ns_to_s(r.z.back().header.stamp_ns), p.vio.lost_after_s);
+  EXPECT_NEAR(static_cast<double>(r.z.size()), p.vio.lost_after_s * p.spec.rate_hz, 1.0);
   double prev_sigma = 0.0;
   for (const auto& z : r.z) {
-    EXPECT_GE(z.sigma_p_m, p.degraded_noise_gain * p.sigma_p_m);
+    EXPECT_GE(z.sigma_p_m, p.vio.degraded_noise_gain * p.spec.sigma_p_m);
     EXPECT_GE(z.sigma_p_m, prev_sigma);
     prev_sigma = z.sigma_p_m;
   }
   const double t_last = ns_to_s(r.z.back().header.stamp_ns);
-  const double spread = p.drift_rw_mps_per_sqrt_s * std::pow(t_last, 1.5) / std::sqrt(3.0);
-  EXPECT_NEAR(prev_sigma, p.degraded_noise_gain * p.sigma_p_m + spread, 1e-9);
+  const double spread = p.vio.drift_rw_mps_per_sqrt_s * std::pow(t_last, 1.5) / std::sqrt(3.0);
+  EXPECT_NEAR(prev_sigma, p.vio.degraded_noise_gain * p.spec.sigma_p_m + spread, 1e-9);
   EXPECT_GT(r.stats.dropped_captures, 100u);
   EXPECT_GT(r.stats.max_drift_m, 0.0);
 }
@@ -143,9 +149,9 @@ TEST(VioDegradation, WithoutLandmarksInViewNoiseGrowsThenTrackIsLost) {
 TEST(VioDegradation, DriftAccumulatesWhileDegradedAndPersistsAfter) {
   LandmarkWorld world;
   world.add_landmark(on_axis());
-  PoseSensorParams p = no_pad();
-  p.sigma_p_m = 0.0;  // so each pose shows the drift itself
-  p.drift_rw_mps_per_sqrt_s = 0.5;
+  SensorParams p = no_pad();
+  p.spec.sigma_p_m = 0.0;  // so each pose shows the drift itself
+  p.vio.drift_rw_mps_per_sqrt_s = 0.5;
   // Look away (yaw π) from 1 s to 2 s, then back: degraded for 1 s, less than lost_after_s.
   const auto yaw = [](double t) { return t >= 1.0 && t < 2.0 ? M_PI : 0.0; };
   const Recorded r = run(p, 11, &world, 7.0, yaw);
@@ -164,7 +170,7 @@ TEST(VioDegradation, DriftAccumulatesWhileDegradedAndPersistsAfter) {
     if (t < 2.02) at_recovery = offset;
     // Back in view the drift velocity decays over recovery_tau_s: the offset settles, and stays
     // (no loop closure). The reported spread shrinks back with it.
-    if (t > 2.0 + 10 * p.recovery_tau_s) {
+    if (t > 2.0 + 10 * p.vio.recovery_tau_s) {
       EXPECT_LT((offset - drift).norm(), 1e-3);
       EXPECT_LT(z.sigma_p_m, 1e-3);
     }
@@ -177,9 +183,9 @@ TEST(VioDegradation, DriftSpreadMatchesTheVelocityRandomWalk) {
   // Velocity random walk σ for T seconds: position spread σ·T^1.5/√3 per axis.
   LandmarkWorld world;
   world.add_landmark({-3.0, 0.0, 0.0});
-  PoseSensorParams p = no_pad();
-  p.lost_after_s = 10.0;
-  p.drift_rw_mps_per_sqrt_s = 0.3;
+  SensorParams p = no_pad();
+  p.vio.lost_after_s = 10.0;
+  p.vio.drift_rw_mps_per_sqrt_s = 0.3;
   std::vector<double> x;
   for (uint64_t seed = 0; seed < 400; ++seed) {
     x.push_back(run(p, seed, &world, 2.0, [](double) { return 0.0; }).stats.drift_W.x());
@@ -196,10 +202,10 @@ TEST(VioDegradation, TakeoffPadKeepsTheClimbTracked) {
   // sees, from resting on its gear (camera 5 cm up) while it climbs straight up to 2.2 m.
   LandmarkWorld world;
   world.add_landmark({-10.0, 0.0, 0.0});
-  const PoseSensorParams p;
-  world.add_landmark(takeoff_pad_W({1.0, 2.0, 0.05}, 0.0, p.takeoff_pad_ahead_m));
-  EXPECT_EQ(world.landmarks_W[1], Eigen::Vector3d(1.0 + p.takeoff_pad_ahead_m, 2.0, 0.0));
-  PoseSensor sensor(p, 1);
+  const SensorParams p;
+  world.add_landmark(takeoff_pad_W({1.0, 2.0, 0.05}, 0.0, p.vio.takeoff_pad_ahead_m));
+  EXPECT_EQ(world.landmarks_W[1], Eigen::Vector3d(1.0 + p.vio.takeoff_pad_ahead_m, 2.0, 0.0));
+  PoseSensor sensor(p.spec, p.vio, 1);
   sensor.set_world(world, tilted_camera());
   for (int64_t k = 0; k <= 3000; ++k) {
     const double z = 0.05 + 2.15 * std::min(1.0, static_cast<double>(k) / 3000.0);
@@ -227,11 +233,11 @@ TEST(VioDegradation, NoLandmarksNoChange) {
   // or none gives the same poses, never degraded, whatever the camera sees.
   const LandmarkWorld empty;
   const auto yaw = [](double t) { return t; };
-  const Recorded a = run(PoseSensorParams{}, 9, nullptr, 3.0, yaw), b = run(PoseSensorParams{}, 9, &empty, 3.0, yaw);
+  const Recorded a = run(SensorParams{}, 9, nullptr, 3.0, yaw), b = run(SensorParams{}, 9, &empty, 3.0, yaw);
   ASSERT_EQ(a.z.size(), b.z.size());
   for (size_t i = 0; i < a.z.size(); ++i) {
     EXPECT_EQ(a.z[i].p_WB, b.z[i].p_WB);
-    EXPECT_EQ(a.z[i].sigma_p_m, PoseSensorParams{}.sigma_p_m);
+    EXPECT_EQ(a.z[i].sigma_p_m, SensorParams{}.spec.sigma_p_m);
   }
   EXPECT_EQ(b.stats.captures, 0u);
 }
