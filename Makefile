@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc clean
+.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge clean
 
 all: build
 
@@ -67,3 +67,16 @@ campaign-pampc: build
 	    --vary "mpc.perception_weight=1" --vary "mpc.perception_weight=0" \
 	    --metrics poi_visible_frac,poi_center_err_px_rms,pos_err_rms_m,max_pitch_deg,max_climb_m,vio_degraded_frac || exit 1; \
 	done
+
+# Issue 08's sweep (App. D): 20 seeds of three balls each, hovering and flying to a goal, at 5, 7
+# and 10 m/s with the mono camera, at 10 m/s with the stereo rig; then the baseline without the
+# avoidance (success there means nothing hit: it must be low). dodged_frac is the per-throw rate.
+DODGE_METRICS := dodged_frac,hits,min_distance_m,detection_latency_ms_mean,detection_pos_err_m_mean,detection_pos_err_m_near,detection_pos_err_m_mid,detection_pos_err_m_far
+campaign-dodge: build
+	python3 tools/campaign.py dodge --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-dodge \
+	  $(foreach s,hover fly_to_goal,$(foreach v,5 7 10,--vary "dodge.scenario=$(s),throw.speed_mps=$(v)")) \
+	  --vary "event_camera.stereo=true,event_detector.obstacle_size_m=0,throw.speed_mps=10" \
+	  --metrics $(DODGE_METRICS) --min-success 0.0
+	python3 tools/campaign.py dodge --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-dodge-off \
+	  --vary "dodge.enabled=false,throw.speed_mps=7" --vary "dodge.enabled=false,dodge.scenario=fly_to_goal,throw.speed_mps=7" \
+	  --metrics $(DODGE_METRICS) --min-success 0.0

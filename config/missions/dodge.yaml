@@ -27,6 +27,8 @@ avoidance:
     eta0_m: 3.0            # vehicle lags more: 20 seeds at 7 m/s with 1.0 / 2.0 m hit 3 of 18, these 0
 event_camera:
   dt_max_s: 0.001          # a render at least every millisecond: events reach the detector <= 1 ms old, as a driver's packets
+  dt_min_s: 0.00025        # at most 4 renders per ms: over 6 seeds at 7 m/s, 0.1 ms (ESIM's fidelity) hit 0 of 18
+                           # throws at 40 s per run, 0.25 ms 1 of 18 at 16 s, 0.5 ms 4 of 18 at 9 s
 throw:
   count: 3
   object: ball
@@ -41,8 +43,3 @@ throw:
 plant:
   p0_W: [0.0, 0.0, 0.0]
   yaw0_rad: 0.0
-pose_sensor:
-  rate_hz: 30.0
-  latency_s: 0.020
-  sigma_p_m: 0.005
-  sigma_q_rad: 0.005

@@ -55,11 +55,11 @@ int DodgeScorerTask::launched() const {
   return n;
 }
 
-bool DodgeScorerTask::success() const { return score_.finished && !score_.crashed && hits() == 0; }
+bool DodgeScorerTask::success() const { return score_.end.finished && !score_.end.crashed && hits() == 0; }
 
 std::string DodgeScorerTask::failure_reason() const {
   if (success()) return "";
-  if (!score_.failure_reason.empty()) return score_.failure_reason;
+  if (!score_.end.failure_reason.empty()) return score_.end.failure_reason;
   if (hits() > 0) return std::to_string(hits()) + " of " + std::to_string(launched()) + " thrown objects hit the vehicle";
   return "mission did not finish";
 }
@@ -103,8 +103,8 @@ nlohmann::ordered_json DodgeScorerTask::metrics() const {
           {"detections_far", score_.err_count[2]},
           {"detections_matched", score_.matched},
           {"detections_unmatched", score_.unmatched},
-          {"finished", score_.finished},
-          {"crashed", score_.crashed}};
+          {"finished", score_.end.finished},
+          {"crashed", score_.end.crashed}};
 }
 
 const DodgeScorerTask::Truth* DodgeScorerTask::truth_at(int64_t t_ns) const {
@@ -166,11 +166,7 @@ void DodgeScorerTask::step(const Tick& tick) {
     tr.T_WB = Eigen::Isometry3d::Identity();
     tr.T_WB.linear() = truth.q_WB.toRotationMatrix();
     tr.T_WB.translation() = truth.p_WB;
-    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
-    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) {
-      score_.crashed = true;
-      if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
-    }
+    score_.end.observe(truth);
     const Eigen::Isometry3d T_CW = (tr.T_WB * T_BC_).inverse();
     for (int i = 0; i < objects_.count(); ++i) {
       int64_t& seen = score_.in_view_ns[static_cast<size_t>(i)];
@@ -185,16 +181,7 @@ void DodgeScorerTask::step(const Tick& tick) {
   }
   while (in_.detections.pop(detection_)) score_detection(detection_);
 
-  if (status_.done && !score_.finished) {
-    score_.finished = true;
-    score_.finished_ns = tick.now_ns;
-  }
-  if (score_.finished && tick.now_ns - score_.finished_ns >= kNsPerS / 2) stop_.store(true);
-  if (score_.crashed) stop_.store(true);
-  if (tick.now_ns >= time_limit_ns_ && !score_.finished && score_.failure_reason.empty()) {
-    score_.failure_reason = "time limit reached before the mission finished";
-    stop_.store(true);
-  }
+  score_.end.step(status_.done, tick.now_ns, time_limit_ns_, stop_);
 }
 
 }  // namespace swiftlet::sim

@@ -39,10 +39,7 @@ struct DodgeScore {
   uint64_t matched = 0;    // detected obstacles matched to an object in flight
   uint64_t unmatched = 0;  // detected obstacles with no object within the gate (false detections)
   uint64_t detections = 0; // detection messages seen
-  bool finished = false;
-  bool crashed = false;
-  std::string failure_reason;
-  int64_t finished_ns = -1;
+  RunEnd end;
 };
 
 class DodgeScorerTask final : public ScorerTask {

@@ -7,7 +7,7 @@ namespace swiftlet::sim {
 
 std::string HoverScorerTask::failure_reason() const {
   if (success()) return "";
-  return score_.failure_reason.empty() ? "mission did not finish" : score_.failure_reason;
+  return score_.end.failure_reason.empty() ? "mission did not finish" : score_.end.failure_reason;
 }
 
 MetricDocs HoverScorerTask::metric_docs() {
@@ -30,9 +30,9 @@ nlohmann::ordered_json HoverScorerTask::metrics() const {
           {"scored_samples", score_.scored_samples},
           {"scored_mode", msg::to_string(scored_mode_)},
           {"speed_max_mps", score_.max_speed},
-          {"finished", score_.finished},
+          {"finished", score_.end.finished},
           {"landed", score_.landed},
-          {"crashed", score_.crashed}};
+          {"crashed", score_.end.crashed}};
 }
 
 void HoverScorerTask::step(const Tick& tick) {
@@ -43,11 +43,7 @@ void HoverScorerTask::step(const Tick& tick) {
   msg::StateEstimate truth;
   while (in_.truth.pop(truth)) {
     reference_.advance_to(truth.header.stamp_ns);
-    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
-    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) {
-      score_.crashed = true;
-      if (score_.failure_reason.empty()) score_.failure_reason = "crashed: vehicle upside down or below ground";
-    }
+    score_.end.observe(truth);
     if (status_.mode == scored_mode_) {
       const double err = (truth.p_WB - msg::sample(reference_.current(), truth.header.stamp_ns).p_W).norm();
       score_.max_speed = std::max(score_.max_speed, truth.v_WB.norm());
@@ -58,17 +54,8 @@ void HoverScorerTask::step(const Tick& tick) {
   }
   reference_.finish();
 
-  if (status_.done && !score_.finished) {
-    score_.finished = true;
+  if (score_.end.step(status_.done, tick.now_ns, time_limit_ns_, stop_)) {
     score_.landed = status_.mode == msg::MissionMode::Landed;
-    score_.finished_ns = tick.now_ns;
-  }
-  // Half a second after the end (on the ground: after motors-off) so the summary sees it at rest.
-  if (score_.finished && tick.now_ns - score_.finished_ns >= kNsPerS / 2) stop_.store(true);
-  if (score_.crashed) stop_.store(true);
-  if (tick.now_ns >= time_limit_ns_ && !score_.finished && score_.failure_reason.empty()) {
-    score_.failure_reason = "time limit reached before the mission finished";
-    stop_.store(true);
   }
 }
 

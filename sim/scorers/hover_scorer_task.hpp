@@ -24,11 +24,8 @@ struct HoverScore {
   double sum_sq_err = 0.0;
   double max_err = 0.0;
   double max_speed = 0.0;  // true speed while scored
-  bool finished = false;  // the mission reported done (in the air for track)
+  RunEnd end;             // finished: the mission reported done (in the air for track)
   bool landed = false;    // ... and done on the ground (Landed)
-  bool crashed = false;
-  std::string failure_reason;
-  int64_t finished_ns = -1;
   double pos_err_rms() const { return scored_samples ? std::sqrt(sum_sq_err / static_cast<double>(scored_samples)) : 0.0; }
 };
 
@@ -45,7 +42,7 @@ class HoverScorerTask final : public ScorerTask {
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   const HoverScore& score() const { return score_; }
-  bool success() const override { return score_.finished && !score_.crashed; }
+  bool success() const override { return score_.end.finished && !score_.end.crashed; }
   std::string failure_reason() const override;
   nlohmann::ordered_json metrics() const override;
   static MetricDocs metric_docs();

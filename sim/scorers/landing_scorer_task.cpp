@@ -8,7 +8,7 @@ namespace swiftlet::sim {
 
 std::string LandingScorerTask::failure_reason() const {
   if (success()) return "";
-  if (crashed_) return "crashed: vehicle upside down or below ground";
+  if (crashed_) return kCrashedReason;
   if (landed_) return "touched down " + std::to_string(touchdown_err_m_) + " m from the pad centre";
   return timed_out_ ? "time limit reached before landing" : "mission did not finish";
 }
@@ -66,8 +66,7 @@ void LandingScorerTask::step(const Tick& tick) {
   bool have_truth = false;
   while (in_.truth.pop(truth)) {
     have_truth = true;
-    const Eigen::Vector3d z_B = truth.q_WB * Eigen::Vector3d::UnitZ();
-    if (z_B.z() < 0.0 || truth.p_WB.z() < -0.5) crashed_ = true;
+    if (upside_down_or_below_ground(truth)) crashed_ = true;
   }
   if (status_.done && !landed_ && have_truth) {
     landed_ = true;

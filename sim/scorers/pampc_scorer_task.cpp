@@ -16,9 +16,9 @@ double frac(uint64_t k, uint64_t n) { return n > 0 ? static_cast<double>(k) / st
 
 void PampcScorerTask::score_sample(const msg::StateEstimate& truth) {
   const Eigen::Matrix3d R_WB = truth.q_WB.toRotationMatrix();
-  if (R_WB(2, 2) < 0.0 || truth.p_WB.z() < -0.5) {
+  if (upside_down_or_below_ground(truth)) {
     crashed_ = true;
-    if (failure_.empty()) failure_ = "crashed: vehicle upside down or below ground";
+    if (failure_.empty()) failure_ = kCrashedReason;
   }
   if (status_.current().mode != msg::MissionMode::Track) return;
   PampcScore& s = score_;

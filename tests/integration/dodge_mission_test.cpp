@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+// Lockstep `dodge` missions through the real binary (App. D): three balls thrown at a hovering
+// vehicle, seen by the emulated event camera, detected per packet and dodged; the same throws hit
+// with the avoidance off (the baseline, so the test can fail); the stereo rig gives depth by
+// disparity; flying to a goal it dodges more than the baseline; a seed is bit-identical.
+#include <gtest/gtest.h>
+
+#include "../support/run_swiftlet.hpp"
+#include "read_summary.hpp"
+
+namespace swiftlet::testing {
+namespace {
+
+nlohmann::json fly(const std::string& name, const std::string& sets, int expected_exit) {
+  const auto dir = fresh_dir(name);
+  const RunResult r = run_swiftlet("sim dodge --seed 1 --out " + dir.string() + " " + sets);
+  if (expected_exit >= 0) {  // -1: either verdict
+    EXPECT_EQ(r.exit_code, expected_exit) << r.output;
+  }
+  return read_summary(dir);
+}
+
+TEST(DodgeMission, HoveringItDodgesEveryThrowThatHitsWithTheAvoidanceOff) {
+  const auto s = fly("dodge_hover", "", 0);
+  const auto& m = s["metrics"];
+  RecordProperty("min_distance_m", std::to_string(m["min_distance_m"].get<double>()));
+  EXPECT_TRUE(s["success"].get<bool>());
+  EXPECT_EQ(m["throws"], 3);
+  EXPECT_EQ(m["hits"], 0);
+  EXPECT_EQ(m["dodged"], 3);
+  EXPECT_EQ(m["detected"], 3);
+  EXPECT_TRUE(m["avoidance"].get<bool>());
+  // Matched detections up to 1.5 m (Table D.1's range) while dodging; Table D.1's mono means are
+  // 0.08–0.10 m, ours are larger during the manoeuvre (its translation is not compensated, D.1).
+  EXPECT_GT(m["detections_far"].get<int>(), 10);
+  EXPECT_LT(m["detection_pos_err_m_mean"].get<double>(), 0.25);
+  // Per packet: every command follows its packet's last event by less than 2 ms of sim time and
+  // compute; the overlay ran and the flight graph's queues dropped nothing.
+  const auto& lat = s["latency_us"]["events_to_command"];
+  EXPECT_GT(lat["count"].get<int>(), 100);
+  EXPECT_LT(lat["p99"].get<double>(), 2000.0);
+  EXPECT_GT(s["avoidance"]["activations"].get<int>(), 0);
+  EXPECT_EQ(s["event_detector"]["wrong_camera"], 0);
+  for (const char* ch : {"imu->event_detector", "event_detector->avoidance", "avoidance->rate_loop", "ekf->avoidance"}) {
+    EXPECT_EQ(s["channels"][ch]["dropped"].get<int>(), 0) << ch;
+  }
+
+  const auto base = fly("dodge_hover_off", "--set dodge.enabled=false", 1);
+  EXPECT_FALSE(base["metrics"]["avoidance"].get<bool>());
+  EXPECT_EQ(base["metrics"]["throws"], 3);
+  EXPECT_GE(base["metrics"]["hits"].get<int>(), 2);  // the same throws, nothing dodges
+  EXPECT_EQ(base["metrics"]["detected"], 3);         // the detector ran all the same
+  // Hovering still as in the thesis' evaluation: every Table D.1 bin within twice its mean.
+  for (const char* bin : {"near", "mid", "far"}) {
+    EXPECT_GT(base["metrics"][std::string("detections_") + bin].get<int>(), 10) << bin;
+    EXPECT_LT(base["metrics"][std::string("detection_pos_err_m_") + bin].get<double>(), 0.2) << bin;
+  }
+  EXPECT_FALSE(base["latency_us"].contains("events_to_command"));
+}
+
+TEST(DodgeMission, TheStereoRigLocatesTheBallsByDisparity) {
+  const auto s = fly("dodge_stereo", "--set event_camera.stereo=true --set event_detector.obstacle_size_m=0", 0);
+  EXPECT_TRUE(s["metrics"]["stereo"].get<bool>());
+  EXPECT_EQ(s["event_detector"]["cameras"], 2);
+  EXPECT_GT(s["event_detector"]["stereo_matches"].get<int>(), 100);  // no known size: depth only from disparity
+  EXPECT_EQ(s["metrics"]["detected"], 3);
+  EXPECT_EQ(s["metrics"]["hits"], 0);
+}
+
+TEST(DodgeMission, FlyingToAGoalItDodgesMoreThanTheBaseline) {
+  // On the move the throws lead the vehicle (throw.lead); the overlay pre-empts FlyToGoal and
+  // hands back, and the mission still arrives. One seed is no rate (make campaign-dodge measures
+  // it): this asserts that the avoidance makes the difference on the same throws.
+  const auto on = fly("dodge_goal", "--set dodge.scenario=fly_to_goal", -1);
+  const auto off = fly("dodge_goal_off", "--set dodge.scenario=fly_to_goal --set dodge.enabled=false", 1);
+  EXPECT_TRUE(on["metrics"]["finished"].get<bool>());
+  EXPECT_GE(off["metrics"]["hits"].get<int>(), 2);
+  EXPECT_LT(on["metrics"]["hits"].get<int>(), off["metrics"]["hits"].get<int>());
+  EXPECT_GT(on["avoidance"]["activations"].get<int>(), 0);
+}
+
+TEST(DodgeMission, SameSeedGivesBitIdenticalMetrics) {
+  const auto a = fly("dodge_seed_a", "--set throw.count=1", 0);
+  const auto b = fly("dodge_seed_b", "--set throw.count=1", 0);
+  EXPECT_EQ(a["metrics"].dump(), b["metrics"].dump());
+}
+
+}  // namespace
+}  // namespace swiftlet::testing
