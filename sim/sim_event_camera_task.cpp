@@ -58,7 +58,7 @@ double camera_motion_px(const msg::CameraDescription& camera, const Eigen::Isome
   return f * (angle + (T_b.translation() - T_a.translation()).norm() / min_depth_m);
 }
 
-SimEventCameraTask::SimEventCameraTask(const Scene& scene, const ThrownObjects* objects,
+SimEventCameraTask::SimEventCameraTask(const Scene& scene, Channel<ThrownObjectsSnapshot>* objects,
                                        std::span<const msg::CameraDescription> cameras,
                                        const EventCameraSimParams& params, uint64_t seed,
                                        Channel<msg::StateEstimate>& truth_in,
@@ -84,7 +84,7 @@ SimEventCameraTask::SimEventCameraTask(const Scene& scene, const ThrownObjects* 
     cams_.push_back(std::make_unique<Cam>(d, rp, d.width_px, d.height_px, params.emulator, seed + 16 * i, *out[i],
                                           static_cast<uint8_t>(i)));
   }
-  const size_t n = objects != nullptr ? static_cast<size_t>(objects->count()) : 0;
+  const size_t n = objects != nullptr ? static_cast<size_t>(kMaxThrownObjects) : 0;
   scene_.spheres.reserve(static_spheres_ + n);
   scene_.boxes.reserve(static_boxes_ + n);
   history_.resize(static_cast<size_t>(std::ceil(params.emulator.dt_max_s * 1e3)) + 4);
@@ -119,14 +119,14 @@ Eigen::Isometry3d SimEventCameraTask::T_WB_at(int64_t t_ns) const {
 PixelRect SimEventCameraTask::region(const Cam& cam, const Eigen::Isometry3d& T_WC_prev, int64_t t_prev_ns,
                                      const Eigen::Isometry3d& T_WC, int64_t t_ns) const {
   PixelRect r;
-  if (objects_ == nullptr) return r;
-  for (int i = 0; i < objects_->count(); ++i) {
-    const double radius = objects_->object(i).bounding_radius_m;
+  const ThrownObjectsSnapshot& objects = objects_.now();
+  for (int i = 0; i < objects.count; ++i) {
+    const double radius = objects.object(i).bounding_radius_m;
     const std::pair<const Eigen::Isometry3d*, int64_t> when[2] = {{&T_WC_prev, t_prev_ns}, {&T_WC, t_ns}};
     for (const auto& [T, t] : when) {
-      if (!objects_->in_flight(i, t)) continue;
+      if (!objects.in_flight(i, t)) continue;
       bool whole = false;
-      r = r.united(sphere_region(cam.desc, *T, objects_->pose_at(i, t).translation(), radius, params_.roi_margin_px, whole));
+      r = r.united(sphere_region(cam.desc, *T, objects.pose_at(i, t).translation(), radius, params_.roi_margin_px, whole));
       if (whole) return PixelRect::full(cam.desc.width_px, cam.desc.height_px);
     }
   }
@@ -145,6 +145,7 @@ void SimEventCameraTask::step(const Tick& tick) {
     ++history_size_;
   }
   if (history_size_ == 0) return;
+  objects_.refresh();
   for (auto& cam : cams_) {
     run(*cam, tick.now_ns);
     flush(*cam);
@@ -156,7 +157,7 @@ void SimEventCameraTask::run(Cam& cam, int64_t now_ns) {
   const auto scene_at = [&](int64_t t) {
     scene_.spheres.resize(static_spheres_);
     scene_.boxes.resize(static_boxes_);
-    if (objects_ != nullptr) objects_->append_to_scene(scene_, t);
+    objects_.now().append_to_scene(scene_, t);
   };
   const auto T_WC_at = [&](int64_t t) { return CameraRenderer::T_WC(T_WB_at(t), cam.desc); };
   EventCameraEmulator& emu = cam.emulator;

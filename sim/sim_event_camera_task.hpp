@@ -88,12 +88,14 @@ class SimEventCameraTask final : public Task {
     uint64_t roi_pixels = 0;       // pixels of the ROI renders
     uint64_t packets = 0;
     uint64_t packets_dropped = 0;  // the channel was full
-    uint64_t events_dropped = 0;   // in dropped packets, plus the emulator's buffer overflows
+    uint64_t events_dropped = 0;   // in dropped packets (the emulator counts its own overflows)
   };
 
   // cameras: one (mono) or two (stereo top, bottom); out[i] gets camera i's packets. `scene` is
-  // the static world (copied once); `objects` may be null (nothing thrown).
-  SimEventCameraTask(const Scene& scene, const ThrownObjects* objects, std::span<const msg::CameraDescription> cameras,
+  // the static world (copied once); `objects` carries the thrown objects' snapshots from the
+  // plant (ThrownObjects::publish_to), null when nothing is thrown.
+  SimEventCameraTask(const Scene& scene, Channel<ThrownObjectsSnapshot>* objects,
+                     std::span<const msg::CameraDescription> cameras,
                      const EventCameraSimParams& params, uint64_t seed, Channel<msg::StateEstimate>& truth_in,
                      std::span<Channel<msg::EventPacket>* const> out);
   ~SimEventCameraTask() override;
@@ -136,7 +138,7 @@ class SimEventCameraTask final : public Task {
   TaskSpec spec_{.name = "sim_event_camera", .trigger = Periodic{kNsPerMs, 0}, .priority = 89, .world = true};
   Scene scene_;
   size_t static_spheres_, static_boxes_;
-  const ThrownObjects* objects_;
+  ThrownObjectsReader objects_;
   EventCameraSimParams params_;
   Channel<msg::StateEstimate>& truth_in_;
   std::vector<std::unique_ptr<Cam>> cams_;

@@ -42,7 +42,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   plant_task_->set_step_hook(hook);
   tasks::FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_,
                                         world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
-  WorldContext world_ctx{channels_, truth_sensors, bindings};
+  WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr};
   world_->bind(world_ctx);
   flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);
   ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_};
@@ -64,6 +64,8 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
 }
 
 SimGraph::~SimGraph() = default;
+
+nlohmann::json SimGraph::world_summary() const { return world_->summary(); }
 
 void SimGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*plant_task_);

@@ -44,6 +44,8 @@ class SimGraph {
   // The configuration as the flight graph got it (the world fills in what it defines: the pad's tags).
   const SimConfig& config() const { return cfg_; }
   const ScorerTask& scorer() const { return *scorer_; }
+  // The world's summary.json blocks (MissionWorld::summary), null when it has none.
+  nlohmann::json world_summary() const;
   const PlantState& plant_state() const { return plant_->state(); }
 
  private:

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/msg/gravity.hpp"
 #include "core/msg/time.hpp"
@@ -32,9 +34,14 @@ bool hit(const Eigen::Isometry3d& T_WB, const ThrownObject& o, double vehicle_ra
 }
 
 ThrownObjects::ThrownObjects(const ThrowParams& params, uint64_t seed) : params_(params), rng_(seed) {
-  objects_.resize(static_cast<size_t>(std::max(0, params.count)));
-  for (size_t k = 0; k < objects_.size(); ++k) {
-    ThrownObject& o = objects_[k];
+  if (params.count < 0 || params.count > kMaxThrownObjects) {
+    throw std::invalid_argument("throw.count: 0.." + std::to_string(kMaxThrownObjects));
+  }
+  now_.count = params.count;
+  now_.max_flight_ns = s_to_ns(params.max_flight_s);
+  now_.albedo_dn = static_cast<float>(params.albedo_dn);
+  for (int k = 0; k < now_.count; ++k) {
+    ThrownObject& o = now_.objects[static_cast<size_t>(k)];
     o.shape = params.object;
     switch (params.object) {
       case ThrownShape::Ball: o.half_size_m.setConstant(params.ball_radius_m); break;
@@ -52,7 +59,8 @@ ThrownObjects::ThrownObjects(const ThrowParams& params, uint64_t seed) : params_
 std::vector<FreeBodySpec> ThrownObjects::bodies() const {
   std::vector<FreeBodySpec> out;
   const double m = params_.mass_kg;
-  for (const ThrownObject& o : objects_) {
+  for (int i = 0; i < now_.count; ++i) {
+    const ThrownObject& o = now_.object(i);
     FreeBodySpec b;
     b.mass_kg = m;
     if (o.shape == ThrownShape::Ball) {
@@ -71,12 +79,12 @@ void ThrownObjects::attach(QuadrotorPlant& plant) {
     FreeBodyState s;
     s.p_W = kParked_W + Eigen::Vector3d(2.0 * i, 0.0, 0.0);
     plant.set_free_body(i, s, true);
-    objects_[static_cast<size_t>(i)].state = s;
+    now_.objects[static_cast<size_t>(i)].state = s;
   }
 }
 
 void ThrownObjects::launch(QuadrotorPlant& plant, int i, int64_t now_ns) {
-  ThrownObject& o = objects_[static_cast<size_t>(i)];
+  ThrownObject& o = now_.objects[static_cast<size_t>(i)];
   const PlantState& v = plant.state();
   const Eigen::Matrix3d R_WB = v.q_WB.toRotationMatrix();
   const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
@@ -120,7 +128,7 @@ void ThrownObjects::update(QuadrotorPlant& plant, int64_t now_ns) {
   T_WB.translation() = plant.state().p_WB;
   T_WB.linear() = plant.state().q_WB.toRotationMatrix();
   for (int i = 0; i < count(); ++i) {
-    ThrownObject& o = objects_[static_cast<size_t>(i)];
+    ThrownObject& o = now_.objects[static_cast<size_t>(i)];
     if (!o.launched) {
       if (now_ns >= o.t_launch_ns) launch(plant, i, now_ns);
       continue;
@@ -132,15 +140,16 @@ void ThrownObjects::update(QuadrotorPlant& plant, int64_t now_ns) {
     o.min_distance_m = std::min(o.min_distance_m, d);
     o.hit = o.hit || d <= params_.vehicle_radius_m;
   }
+  for (Channel<ThrownObjectsSnapshot>* out : outputs_) out->push(now_);
 }
 
-bool ThrownObjects::in_flight(int i, int64_t t_ns) const {
-  const ThrownObject& o = objects_[static_cast<size_t>(i)];
-  return o.launched && t_ns >= o.t_launch_ns && t_ns - o.t_launch_ns <= s_to_ns(params_.max_flight_s);
+bool ThrownObjectsSnapshot::in_flight(int i, int64_t t_ns) const {
+  const ThrownObject& o = object(i);
+  return o.launched && t_ns >= o.t_launch_ns && t_ns - o.t_launch_ns <= max_flight_ns;
 }
 
-Eigen::Isometry3d ThrownObjects::pose_at(int i, int64_t t_ns) const {
-  const ThrownObject& o = objects_[static_cast<size_t>(i)];
+Eigen::Isometry3d ThrownObjectsSnapshot::pose_at(int i, int64_t t_ns) const {
+  const ThrownObject& o = object(i);
   const double dt = ns_to_s(t_ns - o.t_ns);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = o.state.p_W + dt * o.state.v_W + 0.5 * dt * dt * gravity_W();
@@ -151,15 +160,15 @@ Eigen::Isometry3d ThrownObjects::pose_at(int i, int64_t t_ns) const {
   return T;
 }
 
-void ThrownObjects::append_to_scene(Scene& scene, int64_t t_ns) const {
-  for (int i = 0; i < count(); ++i) {
+void ThrownObjectsSnapshot::append_to_scene(Scene& scene, int64_t t_ns) const {
+  for (int i = 0; i < count; ++i) {
     if (!in_flight(i, t_ns)) continue;
-    const ThrownObject& o = objects_[static_cast<size_t>(i)];
+    const ThrownObject& o = object(i);
     const Eigen::Isometry3d T_WO = pose_at(i, t_ns);
     if (o.shape == ThrownShape::Ball) {
-      scene.spheres.push_back(Sphere{T_WO.translation(), o.half_size_m.x(), static_cast<float>(params_.albedo_dn)});
+      scene.spheres.push_back(Sphere{T_WO.translation(), o.half_size_m.x(), albedo_dn});
     } else {
-      scene.boxes.push_back(Box{T_WO, o.half_size_m, static_cast<float>(params_.albedo_dn)});
+      scene.boxes.push_back(Box{T_WO, o.half_size_m, albedo_dn});
     }
   }
 }

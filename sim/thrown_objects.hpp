@@ -10,7 +10,14 @@
 // sticks (thin boxes) as boxes (append_to_scene). For the scorer: min_distance() from the
 // vehicle's centre to an object's surface, hit() against the vehicle's bounding radius, and per
 // object the closest approach and whether it hit, tracked at every update.
+//
+// The plant's hook writes the objects; every other world task (the event camera, the scorer, the
+// scene recorder) reads a ThrownObjectsSnapshot published to it through a channel after each
+// plant step. In the real-time runtime those tasks run on their own threads: none of them may
+// read what the plant thread is writing. In lockstep the plant runs first at each instant, so the
+// readers see the same state as before the step's other tasks.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -18,10 +25,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/channel.hpp"
 #include "sim/quadrotor_plant.hpp"
 #include "sim/render/scene.hpp"
 
 namespace swiftlet::sim {
+
+inline constexpr int kMaxThrownObjects = 16;  // per run: the snapshots stay fixed-size
 
 enum class ThrownShape { Ball, Box, Stick };
 
@@ -48,7 +58,7 @@ struct ThrowParams {
   double vehicle_radius_m = 0.25;  // hit test: half the 50 cm tip-to-tip diagonal (C.5: r_v)
 
   template <class V> void visit(V& v) {
-    v.num("count", count, 0, 1000, "objects thrown (0: none)");
+    v.num("count", count, 0, kMaxThrownObjects, "objects thrown (0: none)");
     v.choice("object", object, {{"ball", ThrownShape::Ball}, {"box", ThrownShape::Box}, {"stick", ThrownShape::Stick}},
              "what is thrown: ball | box | stick");
     v.num("speed_mps", speed_mps, 0.5, 50.0, "mean speed from launch to the aim point, m/s");
@@ -92,6 +102,24 @@ struct ThrownObject {
 double min_distance(const Eigen::Isometry3d& T_WB, const ThrownObject& object);
 bool hit(const Eigen::Isometry3d& T_WB, const ThrownObject& object, double vehicle_radius_m);
 
+// The objects at one plant step, as a value (see the header).
+struct ThrownObjectsSnapshot {
+  std::array<ThrownObject, kMaxThrownObjects> objects{};
+  int count = 0;
+  int64_t max_flight_ns = 0;
+  float albedo_dn = 0.0f;
+
+  const ThrownObject& object(int i) const { return objects[static_cast<size_t>(i)]; }
+  // Launched and at most max_flight_s old: tracked and rendered.
+  bool in_flight(int i, int64_t t_ns) const;
+  // The object's pose at t_ns near its last update (free flight: exact for the position under
+  // gravity, first order for the attitude).
+  Eigen::Isometry3d pose_at(int i, int64_t t_ns) const;
+  // Appends the objects in flight at t_ns as spheres and boxes (no allocation once the scene's
+  // vectors have room for count more).
+  void append_to_scene(Scene& scene, int64_t t_ns) const;
+};
+
 class ThrownObjects final : public PlantStepHook {
  public:
   ThrownObjects(const ThrowParams& params, uint64_t seed);
@@ -101,28 +129,46 @@ class ThrownObjects final : public PlantStepHook {
   // Parks the objects (held, out of sight below the ground) until their launch.
   void attach(QuadrotorPlant& plant) override;
   // After each plant step at now_ns: launches what is due, aimed at the vehicle's position now
-  // (with `lead`, where its velocity takes it by the object's arrival), and refreshes the objects'
-  // states and their closest approach to the vehicle.
+  // (with `lead`, where its velocity takes it by the object's arrival), refreshes the objects'
+  // states and their closest approach to the vehicle, and publishes the snapshot.
   void update(QuadrotorPlant& plant, int64_t now_ns);
   void after_step(QuadrotorPlant& plant, int64_t now_ns) override { update(plant, now_ns); }
+  // Each update's snapshot goes to `out` too (one channel per reading task; a full one counts
+  // the drop, its reader keeps the last snapshot it got). Wiring time only.
+  void publish_to(Channel<ThrownObjectsSnapshot>& out) { outputs_.push_back(&out); }
 
   const ThrowParams& params() const { return params_; }
-  int count() const { return static_cast<int>(objects_.size()); }
-  const ThrownObject& object(int i) const { return objects_[static_cast<size_t>(i)]; }
-  bool in_flight(int i, int64_t t_ns) const;
-  // The object's pose at t_ns near its last update (free flight: exact for the position under
-  // gravity, first order for the attitude).
-  Eigen::Isometry3d pose_at(int i, int64_t t_ns) const;
-  // Appends the objects in flight at t_ns as spheres and boxes (no allocation once the scene's
-  // vectors have room for count() more).
-  void append_to_scene(Scene& scene, int64_t t_ns) const;
+  // The plant thread's own view (and single-threaded tests').
+  const ThrownObjectsSnapshot& snapshot() const { return now_; }
+  int count() const { return now_.count; }
+  const ThrownObject& object(int i) const { return now_.object(i); }
+  bool in_flight(int i, int64_t t_ns) const { return now_.in_flight(i, t_ns); }
+  Eigen::Isometry3d pose_at(int i, int64_t t_ns) const { return now_.pose_at(i, t_ns); }
+  void append_to_scene(Scene& scene, int64_t t_ns) const { now_.append_to_scene(scene, t_ns); }
 
  private:
   void launch(QuadrotorPlant& plant, int i, int64_t now_ns);
 
   ThrowParams params_;
   std::mt19937_64 rng_;
-  std::vector<ThrownObject> objects_;
+  ThrownObjectsSnapshot now_;
+  std::vector<Channel<ThrownObjectsSnapshot>*> outputs_;
+};
+
+// A reading task's copy: the newest snapshot its channel holds.
+class ThrownObjectsReader {
+ public:
+  explicit ThrownObjectsReader(Channel<ThrownObjectsSnapshot>* in, const ThrownObjectsSnapshot& initial = {})
+      : in_(in), now_(initial) {}
+  const ThrownObjectsSnapshot& refresh() {
+    if (in_ != nullptr) in_->pop_latest(now_);
+    return now_;
+  }
+  const ThrownObjectsSnapshot& now() const { return now_; }
+
+ private:
+  Channel<ThrownObjectsSnapshot>* in_;
+  ThrownObjectsSnapshot now_;
 };
 
 }  // namespace swiftlet::sim

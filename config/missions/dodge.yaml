@@ -24,7 +24,12 @@ event_detector:
 avoidance:
   field:
     k_r0: 1.5              # the tuning of tests/unit/planning (1.0) on the thesis' 0.1 s lag; the flown
-    eta0_m: 3.0            # vehicle lags more: 20 seeds at 7 m/s with 1.0 / 2.0 m hit 3 of 18, these 0
+                           # vehicle lags more: 20 seeds at 7 m/s with 1.0 / 2.0 m hit 3 of 18, 1.5 / 3.0 m 0
+    eta0_m: 5.0            # the field from the first detection (balls launch 4 m away; with 3.0 m a 10 m/s
+                           # ball flies 60 ms of its 400 ms before it repels at all)
+    direction: away        # off the ball's line of flight, not around it (D.16, `cross`). Hits per 3 throws x
+                           # 10 seeds, cross / 3.0 m against away / 5.0 m: hover 10 m/s 16 vs 5 of 30 (seeds
+                           # 11-20: 3 of 30), fly-to-goal 10 m/s 17 vs 4, hover 7 m/s 1 vs 2
 event_camera:
   dt_max_s: 0.001          # a render at least every millisecond: events reach the detector <= 1 ms old, as a driver's packets
   dt_min_s: 0.00025        # at most 4 renders per ms: over 6 seeds at 7 m/s, 0.1 ms (ESIM's fidelity) hit 0 of 18

@@ -30,13 +30,16 @@ ObstacleTerm repulsive_force(const Obstacle& obstacle, const Eigen::Vector3d& p_
   if (profile == 0.0 || speed == 0.0) return term;  // D.19: a resting obstacle does not repel
 
   // D.16: ∇η_i is the outward normal at the closest point (the signed distance's gradient, also
-  // from inside), so θ_i is perpendicular to both the line of sight and the obstacle's velocity.
+  // from inside), so θ_i is perpendicular to both the line of sight and the obstacle's velocity;
+  // Away takes ∇η_i's part perpendicular to the velocity instead (RepulsiveDirection).
   const Eigen::Vector3d v_hat = obstacle.v_W / speed;
-  const Eigen::Vector3d cross = cp.normal.cross(v_hat);
-  const double sin_angle = cross.norm();
+  const Eigen::Vector3d dir = params.direction == RepulsiveDirection::Cross
+                                  ? Eigen::Vector3d(cp.normal.cross(v_hat))
+                                  : Eigen::Vector3d(cp.normal - cp.normal.dot(v_hat) * v_hat);
+  const double sin_angle = dir.norm();
   Eigen::Vector3d theta;
   if (sin_angle >= params.min_cross_sin && sin_angle > 0.0) {
-    theta = cross / sin_angle;
+    theta = dir / sin_angle;
   } else {
     // Head-on: any direction ⟂ ẋ_i dodges; up is the one a quadrotor accelerates best in (the
     // thesis' reason for F_z = |F_z|), sideways if the obstacle falls vertically.

@@ -22,6 +22,16 @@ namespace swiftlet::planning {
 
 inline constexpr int kMaxObstacles = 8;
 
+// The repulsive direction θ_i. Cross is the thesis' D.16: ∇η_i × ẋ_i, perpendicular to the line
+// of sight and to the obstacle's velocity, so it moves the vehicle *around* the obstacle's line of
+// flight (tangentially: it does not widen the miss, it turns it). Flying to a goal behind the
+// obstacle that is the thesis' intent; hovering under a ball thrown straight at it the miss starts
+// near zero, θ is decided by the velocity estimate's noise and turns as the vehicle moves. Away
+// (ours) is ∇η_i's component perpendicular to ẋ_i: straight away from the line of flight, which
+// widens the miss the vehicle already has and keeps its direction as it moves. Both have the norm
+// sin∠(∇η_i, ẋ_i), so min_cross_sin and the head-on fallback apply to both alike.
+enum class RepulsiveDirection { Cross, Away };
+
 // The thesis gives no numbers for its field; it flies towards a goal at ‖v_des‖ = 1.5 m/s (D.2.2,
 // so k_a = 1.5 per D.23), detects up to 1.5 m away (D.3.4) and dodges balls thrown at up to
 // 10 m/s from ~3 m (D.1.4). Every other value is ours, tuned on the closed-loop test in
@@ -48,6 +58,7 @@ struct PotentialFieldParams {
   // point). Below this sine of the angle between them θ_i is replaced by the direction ⟂ ẋ_i
   // closest to up (horizontal ⟂ heading for a vertical ẋ_i): ours, not in the thesis.
   double min_cross_sin = 0.05;
+  RepulsiveDirection direction = RepulsiveDirection::Cross;
   double k_a_mps = 1.5;  // attractive constant k_a = ‖v_des‖ (D.23), m/s
   double e0_m = 1.0;     // crossover e_0 of D.22 between the polynomial and conical parts, m
   double gamma_a = 1.0;  // γ_a of D.22: 1, the magnitude falls linearly to 0 at the goal (Fig. D.16)
@@ -65,6 +76,8 @@ struct PotentialFieldParams {
     v.num("vehicle_radius_m", vehicle_radius_m, 0.0, 5.0, "vehicle radius subtracted from the ellipsoid distance, m");
     v.num("min_cross_sin", min_cross_sin, 0.0, 1.0,
           "below this |sin| between grad eta and the obstacle velocity, theta falls back to up-perpendicular");
+    v.choice("direction", direction, {{"cross", RepulsiveDirection::Cross}, {"away", RepulsiveDirection::Away}},
+             "repulsive direction: cross (D.16, around the obstacle's line of flight) | away (from it)");
     v.num("k_a_mps", k_a_mps, 0.0, 50.0, "attractive constant k_a = |v_des| (D.23), m/s");
     v.num("e0_m", e0_m, 1e-3, 100.0, "crossover distance e_0 of the attractive field (D.22), m");
     v.num("gamma_a", gamma_a, 0.0, 10.0, "exponent gamma_a of the attractive field within e_0 (D.22)");

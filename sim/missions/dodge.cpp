@@ -34,7 +34,18 @@ class DodgeWorld final : public MissionWorld {
       out[i] = &ctx.channels.make<msg::EventPacket>("sim_event_camera->event_detector." + std::to_string(i), 32);
       ctx.bindings.event_packets[i] = out[i];
     }
-    camera_task_ = std::make_unique<SimEventCameraTask>(scene_, &objects_, cameras_, cfg_.event_camera,
+    // The plant's thread writes the objects; the camera, the scorer and the scene recorder each
+    // read their own snapshots (one per plant step; the scene recorder drains every 100 ms).
+    auto& to_camera = ctx.channels.make<ThrownObjectsSnapshot>("plant->sim_event_camera.objects", 8);
+    to_scorer_ = &ctx.channels.make<ThrownObjectsSnapshot>("plant->scorer.objects", 32);
+    objects_.publish_to(to_camera);
+    objects_.publish_to(*to_scorer_);
+    if (ctx.recording) {
+      auto& to_scene = ctx.channels.make<ThrownObjectsSnapshot>("plant->scene_objects.objects", 128);
+      objects_.publish_to(to_scene);
+      scene_reader_ = ThrownObjectsReader(&to_scene, objects_.snapshot());
+    }
+    camera_task_ = std::make_unique<SimEventCameraTask>(scene_, &to_camera, cameras_, cfg_.event_camera,
                                                         stream_seed(seed_, 3), *ctx.truth_sensors,
                                                         std::span(out.data(), cameras_.size()));
     detections_ = &ctx.channels.make<msg::ObstacleDetection>("event_detector->scorer", 64);
@@ -42,11 +53,12 @@ class DodgeWorld final : public MissionWorld {
   }
   void add_to(RuntimeBase& runtime) override { runtime.add(*camera_task_); }
   size_t moving_objects(int64_t t_ns, std::span<SceneObjectPose> out) const override {
+    const ThrownObjectsSnapshot& objects = scene_reader_.refresh();
     size_t n = 0;
-    for (int i = 0; i < objects_.count() && n < out.size(); ++i) {
-      const ThrownObject& o = objects_.object(i);
+    for (int i = 0; i < objects.count && n < out.size(); ++i) {
+      const ThrownObject& o = objects.object(i);
       SceneObjectPose& p = out[n++];
-      const Eigen::Isometry3d T = objects_.pose_at(i, t_ns);
+      const Eigen::Isometry3d T = objects.pose_at(i, t_ns);
       p.id = static_cast<uint16_t>(i);
       p.shape = o.shape == ThrownShape::Ball ? SceneObjectPose::Shape::Sphere : SceneObjectPose::Shape::Cube;
       p.p_W = T.translation();
@@ -56,10 +68,28 @@ class DodgeWorld final : public MissionWorld {
     }
     return n;
   }
+  nlohmann::json summary() const override {
+    nlohmann::json cams = nlohmann::json::array();
+    for (int i = 0; i < camera_task_->cameras(); ++i) {
+      const SimEventCameraTask::Stats& st = camera_task_->stats(i);
+      const EventCameraEmulator::Stats& emu = camera_task_->emulator(i).stats();
+      cams.push_back({{"renders_full", st.renders_full},
+                      {"renders_roi", st.renders_roi},
+                      {"renders_skipped", st.renders_skipped},
+                      {"roi_px_mean", st.renders_roi > 0 ? static_cast<double>(st.roi_pixels) / st.renders_roi : 0.0},
+                      {"refined", emu.refined},
+                      {"events", emu.events},
+                      {"noise_events", emu.noise_events},
+                      {"packets", st.packets},
+                      {"packets_dropped", st.packets_dropped},
+                      {"events_dropped", st.events_dropped + emu.dropped}});
+    }
+    return {{"event_camera", {{"cameras", cams}}}};
+  }
   std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
     const bool avoidance = cfg_.flight.mission_as<mission::DodgeMissionParams>().enabled;
     return std::make_unique<DodgeScorerTask>(
-        DodgeScorerTask::Inputs{ctx.truth, ctx.status, *detections_}, objects_, cameras_.front(),
+        DodgeScorerTask::Inputs{ctx.truth, ctx.status, *detections_}, cfg_.throws, *to_scorer_, cameras_.front(),
         cfg_.flight.event_detector.max_depth_m, cfg_.event_camera.stereo, avoidance, s_to_ns(cfg_.duration_s), ctx.stop);
   }
 
@@ -70,6 +100,8 @@ class DodgeWorld final : public MissionWorld {
   ThrownObjects objects_;
   std::vector<msg::CameraDescription> cameras_;
   std::unique_ptr<SimEventCameraTask> camera_task_;
+  Channel<ThrownObjectsSnapshot>* to_scorer_ = nullptr;
+  mutable ThrownObjectsReader scene_reader_{nullptr};  // moving_objects() runs on the scene recorder's thread
   Channel<msg::ObstacleDetection>* detections_ = nullptr;
 };
 

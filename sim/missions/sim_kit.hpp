@@ -33,6 +33,7 @@ struct WorldContext {
   ChannelSet& channels;
   Channel<msg::StateEstimate>* truth_sensors;
   tasks::FlightGraph::Bindings& bindings;
+  bool recording = false;  // a recorder will poll moving_objects()
 };
 
 // What a scorer reads: plant truth at 1 kHz, the mission's references and modes, the stop flag it
@@ -66,6 +67,9 @@ class MissionWorld {
   virtual std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) = 0;
   // What Foxglove's 3D panel should draw of this world (a foxglove.SceneUpdate), or null.
   virtual nlohmann::json scene() const { return nullptr; }
+  // The world's own blocks for summary.json after the run (name -> object), e.g. its sensors'
+  // render and drop counts; null: none.
+  virtual nlohmann::json summary() const { return nullptr; }
   // The world's moving objects at t_ns for the same panel (at most out.size()); none by default.
   virtual size_t moving_objects(int64_t /*t_ns*/, std::span<SceneObjectPose> /*out*/) const { return 0; }
 };

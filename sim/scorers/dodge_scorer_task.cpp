@@ -5,13 +5,13 @@
 
 namespace swiftlet::sim {
 
-DodgeScorerTask::DodgeScorerTask(Inputs in, const ThrownObjects& objects, const msg::CameraDescription& camera,
-                                 double max_depth_m, bool stereo, bool avoidance, int64_t time_limit_ns,
-                                 std::atomic<bool>& stop)
-    : in_(in), objects_(objects), camera_(camera), T_BC_(camera.T_BC()), max_depth_m_(max_depth_m),
+DodgeScorerTask::DodgeScorerTask(Inputs in, const ThrowParams& throws, Channel<ThrownObjectsSnapshot>& objects,
+                                 const msg::CameraDescription& camera, double max_depth_m, bool stereo, bool avoidance,
+                                 int64_t time_limit_ns, std::atomic<bool>& stop)
+    : in_(in), throw_speed_mps_(throws.speed_mps), objects_(&objects), camera_(camera), T_BC_(camera.T_BC()), max_depth_m_(max_depth_m),
       stereo_(stereo), avoidance_(avoidance), time_limit_ns_(time_limit_ns), stop_(stop) {
-  score_.in_view_ns.assign(static_cast<size_t>(objects.count()), -1);
-  score_.first_detected_ns.assign(static_cast<size_t>(objects.count()), -1);
+  score_.in_view_ns.assign(static_cast<size_t>(throws.count), -1);
+  score_.first_detected_ns.assign(static_cast<size_t>(throws.count), -1);
 }
 
 MetricDocs DodgeScorerTask::metric_docs() {
@@ -45,13 +45,13 @@ MetricDocs DodgeScorerTask::metric_docs() {
 
 int DodgeScorerTask::hits() const {
   int n = 0;
-  for (int i = 0; i < objects_.count(); ++i) n += objects_.object(i).launched && objects_.object(i).hit;
+  for (int i = 0; i < objects_.now().count; ++i) n += objects_.now().object(i).launched && objects_.now().object(i).hit;
   return n;
 }
 
 int DodgeScorerTask::launched() const {
   int n = 0;
-  for (int i = 0; i < objects_.count(); ++i) n += objects_.object(i).launched;
+  for (int i = 0; i < objects_.now().count; ++i) n += objects_.now().object(i).launched;
   return n;
 }
 
@@ -70,8 +70,8 @@ nlohmann::ordered_json DodgeScorerTask::metrics() const {
   double min_distance = std::numeric_limits<double>::infinity();
   int detected = 0, latencies = 0;
   double latency_sum_ms = 0.0;
-  for (int i = 0; i < objects_.count(); ++i) {
-    const ThrownObject& o = objects_.object(i);
+  for (int i = 0; i < objects_.now().count; ++i) {
+    const ThrownObject& o = objects_.now().object(i);
     if (!o.launched) continue;
     min_distance = std::min(min_distance, o.min_distance_m);
     const int64_t seen = score_.in_view_ns[static_cast<size_t>(i)];
@@ -90,7 +90,7 @@ nlohmann::ordered_json DodgeScorerTask::metrics() const {
           {"dodged_frac", throws > 0 ? static_cast<double>(throws - hit) / throws : 0.0},
           {"avoidance", avoidance_},
           {"stereo", stereo_},
-          {"throw_speed_mps", objects_.params().speed_mps},
+          {"throw_speed_mps", throw_speed_mps_},
           {"min_distance_m", throws > 0 ? min_distance : 0.0},
           {"detected", detected},
           {"detection_latency_ms_mean", latencies > 0 ? latency_sum_ms / latencies : 0.0},
@@ -128,9 +128,9 @@ void DodgeScorerTask::score_detection(const msg::ObstacleDetection& d) {
     int best = -1;
     double best_err = kMatchGate_m;
     Eigen::Vector3d best_C = Eigen::Vector3d::Zero();
-    for (int i = 0; i < objects_.count(); ++i) {
-      if (!objects_.in_flight(i, d.header.stamp_ns)) continue;
-      const Eigen::Vector3d c_W = objects_.pose_at(i, d.header.stamp_ns).translation();
+    for (int i = 0; i < objects_.now().count; ++i) {
+      if (!objects_.now().in_flight(i, d.header.stamp_ns)) continue;
+      const Eigen::Vector3d c_W = objects_.now().pose_at(i, d.header.stamp_ns).translation();
       const double err = (p_W - c_W).norm();
       if (err <= best_err) {
         best = i;
@@ -156,6 +156,7 @@ void DodgeScorerTask::score_detection(const msg::ObstacleDetection& d) {
 }
 
 void DodgeScorerTask::step(const Tick& tick) {
+  objects_.refresh();
   in_.status.pop_latest(status_);
   msg::StateEstimate truth;
   while (in_.truth.pop(truth)) {
@@ -168,10 +169,10 @@ void DodgeScorerTask::step(const Tick& tick) {
     tr.T_WB.translation() = truth.p_WB;
     score_.end.observe(truth);
     const Eigen::Isometry3d T_CW = (tr.T_WB * T_BC_).inverse();
-    for (int i = 0; i < objects_.count(); ++i) {
+    for (int i = 0; i < objects_.now().count; ++i) {
       int64_t& seen = score_.in_view_ns[static_cast<size_t>(i)];
-      if (seen >= 0 || !objects_.in_flight(i, tr.t_ns)) continue;
-      const Eigen::Vector3d c_C = T_CW * objects_.pose_at(i, tr.t_ns).translation();
+      if (seen >= 0 || !objects_.now().in_flight(i, tr.t_ns)) continue;
+      const Eigen::Vector3d c_C = T_CW * objects_.now().pose_at(i, tr.t_ns).translation();
       Eigen::Vector2d px;
       if (c_C.z() >= DodgeScore::kBinEdges_m[0] && c_C.z() <= max_depth_m_ && camera_.project(c_C, 0.05, px) &&
           px.x() >= 0.0 && px.y() >= 0.0 && px.x() < camera_.width_px && px.y() < camera_.height_px) {

@@ -51,7 +51,9 @@ class DodgeScorerTask final : public ScorerTask {
   };
   // camera: the one whose detections are scored (mono, or the stereo rig's top); max_depth_m: the
   // detector's range (D.3.4), the far edge of "in range".
-  DodgeScorerTask(Inputs in, const ThrownObjects& objects, const msg::CameraDescription& camera, double max_depth_m,
+  // objects: the thrown objects' snapshots from the plant (ThrownObjects::publish_to).
+  DodgeScorerTask(Inputs in, const ThrowParams& throws, Channel<ThrownObjectsSnapshot>& objects,
+                  const msg::CameraDescription& camera, double max_depth_m,
                   bool stereo, bool avoidance, int64_t time_limit_ns, std::atomic<bool>& stop);
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
@@ -75,7 +77,8 @@ class DodgeScorerTask final : public ScorerTask {
 
   TaskSpec spec_{.name = "scorer", .trigger = Periodic{10 * kNsPerMs, 0}, .priority = 10, .world = true};
   Inputs in_;
-  const ThrownObjects& objects_;
+  double throw_speed_mps_;
+  ThrownObjectsReader objects_;
   msg::CameraDescription camera_;
   Eigen::Isometry3d T_BC_;
   double max_depth_m_;

@@ -151,6 +151,10 @@ int run_sim(const SimArgs& args) {
                             {"commands", st.commands},
                             {"activations", st.activations}};
   }
+  const nlohmann::json world = graph.world_summary();
+  if (world.is_object()) {
+    for (const auto& [name, block] : world.items()) summary[name] = block;
+  }
   if (tracer) {
     summary["trace"] = {{"events", trace_writer->events_written()}, {"dropped", tracer->dropped_total()}};
   }

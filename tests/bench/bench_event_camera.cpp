@@ -78,13 +78,15 @@ void BM_EventCameraThrowSimSecond(benchmark::State& state, bool roi) {
     pp.p0_W = Eigen::Vector3d(0.0, 0.0, 1.5);
     sim::QuadrotorPlant plant(msg::VehicleDescription{}, pp, objects.bodies());
     objects.attach(plant);
+    Channel<sim::ThrownObjectsSnapshot> to_camera("objects", 4);
+    objects.publish_to(to_camera);
     Channel<msg::StateEstimate> truth("truth", 16);
     Channel<msg::EventPacket> out("events", 8);
     Channel<msg::EventPacket>* outs[1] = {&out};
     sim::EventCameraSimParams ep;
     ep.roi = roi;
     const msg::CameraDescription cams[1] = {msg::EventCameraRig{}.mono};
-    sim::SimEventCameraTask task(scene, &objects, cams, ep, 5, truth, outs);
+    sim::SimEventCameraTask task(scene, &to_camera, cams, ep, 5, truth, outs);
     msg::StateEstimate s;
     s.p_WB = Eigen::Vector3d(0.0, 0.0, 1.5);
     s.valid = true;

@@ -9,8 +9,10 @@
 
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -146,6 +148,28 @@ TEST(PotentialField, CollisionCoursePushesPerpendicularAndNeverDown) {
   EXPECT_TRUE(head_on.cross_fallback);
   EXPECT_GT(head_on.F_r_W.z(), 0.0);
   EXPECT_NEAR(head_on.F_r_W.head<2>().norm(), 0.0, 1e-12);
+}
+
+TEST(PotentialField, AwayPushesOffTheLineOfFlight) {
+  PotentialFieldParams p;
+  p.direction = RepulsiveDirection::Away;
+  // The ball of CollisionCoursePushesPerpendicularAndNeverDown: 1.2 m ahead, 0.1 m left, 0.2 m up,
+  // along −x. The vehicle is below and to the right of its line of flight: away is −y and −z, z
+  // flipped up (D.19's F_z = |F_z|).
+  const Eigen::Vector3d p_WB(0, 0, 1.5), c(1.2, 0.1, 1.7);
+  const ObstacleTerm t = repulsive_force(ball(c, 0.1, Eigen::Vector3d(-7, 0, 0)), p_WB, Eigen::Vector3d::UnitX(), p);
+  EXPECT_FALSE(t.cross_fallback);
+  const Eigen::Vector3d n = (p_WB - c).normalized();
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.0, n.y(), std::abs(n.z())).normalized();
+  EXPECT_LT((t.F_r_W.normalized() - dir).norm(), 1e-12);
+  EXPECT_NEAR(t.F_r_W.norm(), 7.0 * p.k_r0 * repulsive_profile(t.eta_m, p.eta0_m, p.gamma_per_m), 1e-12);
+  // Level with the line of flight, to its right: straight right, where D.16 would push up.
+  const Eigen::Vector3d side(1.2, 0.3, 1.5);
+  const ObstacleTerm a = repulsive_force(ball(side, 0.1, Eigen::Vector3d(-7, 0, 0)), p_WB, Eigen::Vector3d::UnitX(), p);
+  EXPECT_LT((a.F_r_W.normalized() - Eigen::Vector3d(0, -1, 0)).norm(), 1e-12);
+  p.direction = RepulsiveDirection::Cross;
+  const ObstacleTerm x = repulsive_force(ball(side, 0.1, Eigen::Vector3d(-7, 0, 0)), p_WB, Eigen::Vector3d::UnitX(), p);
+  EXPECT_LT((x.F_r_W.normalized() - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
 TEST(PotentialField, UnseenObstacleDecaysAndExpires) {
@@ -298,13 +322,17 @@ struct RangeCheck {
     EXPECT_LE(lo, static_cast<double>(value)) << name;
     EXPECT_LE(static_cast<double>(value), hi) << name;
   }
+  template <class E> void choice(const char* name, E&, std::initializer_list<std::pair<const char*, E>> options, const char*) {
+    names.emplace_back(name);
+    EXPECT_GE(options.size(), 2u) << name;
+  }
 };
 
 TEST(PotentialField, ParamsDefaultsWithinTheirRanges) {
   PotentialFieldParams p;
   RangeCheck v;
   p.visit(v);
-  EXPECT_EQ(v.names.size(), 13u);
+  EXPECT_EQ(v.names.size(), 14u);
   MveeParams m;
   RangeCheck w;
   m.visit(w);

@@ -353,6 +353,8 @@ ThrowRun run_throw(bool roi, bool stereo = false, std::vector<msg::Event>* botto
   ThrownObjects objects(tp, 9);
   QuadrotorPlant plant(vehicle, pp, objects.bodies());
   objects.attach(plant);
+  Channel<ThrownObjectsSnapshot> to_camera("objects", 4);
+  objects.publish_to(to_camera);
   Scene scene;
   add_ground(scene, GroundParams{});
   Channel<msg::StateEstimate> truth("truth", 16);
@@ -362,7 +364,7 @@ ThrowRun run_throw(bool roi, bool stereo = false, std::vector<msg::Event>* botto
   ep.roi = roi;
   ep.stereo = stereo;
   const std::vector<msg::CameraDescription> cams = event_cameras(msg::EventCameraRig{}, ep.stereo);
-  SimEventCameraTask task(scene, &objects, cams, ep, 21, truth, std::span(outs, cams.size()));
+  SimEventCameraTask task(scene, &to_camera, cams, ep, 21, truth, std::span(outs, cams.size()));
   msg::StateEstimate s;
   s.p_WB = Eigen::Vector3d(0.0, 0.0, 1.5);  // the camera hovers exactly still
   s.valid = true;

@@ -3,7 +3,8 @@
 // that does not dodge flies through the point it was aimed at (so a hovering vehicle would be
 // hit); launch geometry and speed; free bodies do not change the vehicle's mass properties;
 // held bodies wait, released ones fall ballistically; min_distance() against hand geometry; the
-// dodging vehicle of Appendix D (config/vehicles/dodge_860g.yaml).
+// dodging vehicle of Appendix D (config/vehicles/dodge_860g.yaml). The other world tasks read
+// snapshots published after every step, never the plant thread's objects.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,6 +62,42 @@ TEST(ThrownObjects, BallWithoutDodgingPassesThroughItsAimPoint) {
     EXPECT_LT(o.min_distance_m, 0.15);
   }
   EXPECT_NE(objects.object(0).aim_W, objects.object(1).aim_W);  // seeded spread per throw
+}
+
+TEST(ThrownObjects, EveryStepPublishesASnapshotThatReadersKeepTheNewestOf) {
+  ThrowParams tp;
+  tp.count = 2;
+  tp.first_s = 0.01;
+  tp.interval_s = 0.02;
+  ThrownObjects objects(tp, 4);
+  QuadrotorPlant plant(msg::VehicleDescription{}, resting(), objects.bodies());
+  objects.attach(plant);
+  Channel<ThrownObjectsSnapshot> fast("fast", 4), slow("slow", 8);
+  objects.publish_to(fast);
+  objects.publish_to(slow);
+  ThrownObjectsReader reader(&fast);
+  for (int64_t k = 1; k <= 40; ++k) {
+    plant.step();
+    objects.update(plant, k * kNsPerMs);
+    const ThrownObjectsSnapshot& seen = reader.refresh();
+    // A copy equal to the plant's own objects after the step, field for field.
+    ASSERT_EQ(seen.count, 2);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(seen.object(i).launched, objects.object(i).launched) << k;
+      EXPECT_EQ(seen.object(i).t_ns, objects.object(i).t_ns) << k;
+      EXPECT_EQ(seen.object(i).state.p_W, objects.object(i).state.p_W) << k;
+      EXPECT_EQ(seen.in_flight(i, k * kNsPerMs), objects.in_flight(i, k * kNsPerMs)) << k;
+    }
+  }
+  EXPECT_TRUE(reader.now().object(1).launched);
+  // The reader that never drained: its channel filled after 8 steps, the rest counted as drops.
+  EXPECT_EQ(slow.pushed(), 8u);
+  EXPECT_EQ(slow.dropped(), 32u);
+  ThrownObjectsReader late(&slow);
+  EXPECT_FALSE(late.refresh().object(0).launched);  // the newest that fit: step 8, before the 10 ms launch
+  // No channel: the initial snapshot (nothing thrown yet) stays.
+  ThrownObjectsReader none(nullptr, objects.snapshot());
+  EXPECT_EQ(none.refresh().count, 2);
 }
 
 TEST(ThrownObjects, FreeBodiesLeaveTheVehicleAloneAndFallBallistically) {
