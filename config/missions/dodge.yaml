@@ -28,8 +28,10 @@ avoidance:
     eta0_m: 5.0            # the field from the first detection (balls launch 4 m away; with 3.0 m a 10 m/s
                            # ball flies 60 ms of its 400 ms before it repels at all)
     direction: away        # off the ball's line of flight, not around it (D.16, `cross`). Hits per 3 throws x
-                           # 10 seeds, cross / 3.0 m against away / 5.0 m: hover 10 m/s 16 vs 5 of 30 (seeds
-                           # 11-20: 3 of 30), fly-to-goal 10 m/s 17 vs 4, hover 7 m/s 1 vs 2
+                           # 10 seeds (8 where marked), cross / 3.0 m, cross / 5.0 m, away / 3.0 m, away / 5.0 m:
+                           # hover 10 m/s 16, 4 (8 seeds), 5 (8 seeds), 5 (seeds 1-8: 4); hover 7 m/s 1, 2, -, 2;
+                           # fly-to-goal 10 m/s 17, 8, -, 4. Hovering, eta_0 makes the difference; flying to
+                           # a goal, the direction too
 event_camera:
   dt_max_s: 0.001          # a render at least every millisecond: events reach the detector <= 1 ms old, as a driver's packets
   dt_min_s: 0.00025        # at most 4 renders per ms: over 6 seeds at 7 m/s, 0.1 ms (ESIM's fidelity) hit 0 of 18
