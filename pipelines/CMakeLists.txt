@@ -1,5 +1,5 @@
 # One library per domain so each builds and tests alone. Pipelines see core/msg only.
-foreach(domain control estimation planning mission perception)
+foreach(domain control estimation planning mission perception analysis)
   file(GLOB_RECURSE SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/*.cpp)
   if(SRC)
     add_library(swiftlet_${domain} STATIC ${SRC})
@@ -11,7 +11,7 @@ foreach(domain control estimation planning mission perception)
 endforeach()
 add_library(swiftlet_pipelines INTERFACE)
 target_link_libraries(swiftlet_pipelines INTERFACE swiftlet_control swiftlet_estimation
-                      swiftlet_planning swiftlet_mission swiftlet_perception)
+                      swiftlet_planning swiftlet_mission swiftlet_perception swiftlet_analysis)
 # Perception (tag and gap detection, PnP) runs on OpenCV and libapriltag.
 get_target_property(_perception_type swiftlet_perception TYPE)
 if(_perception_type STREQUAL "INTERFACE_LIBRARY")

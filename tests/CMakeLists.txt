@@ -26,6 +26,8 @@ swiftlet_test(core unit/core swiftlet_core)
 swiftlet_test(control unit/control swiftlet_control)
 swiftlet_test(estimation unit/estimation swiftlet_estimation)
 swiftlet_test(planning unit/planning swiftlet_planning swiftlet_mission)
+# The perception-latency model of App. C and Table C.1, on its closed forms.
+swiftlet_test(analysis unit/analysis swiftlet_analysis)
 swiftlet_test(mission unit/mission swiftlet_mission)
 swiftlet_test(tasks unit/tasks swiftlet_tasks)
 swiftlet_test(drivers unit/drivers swiftlet_drivers_events)

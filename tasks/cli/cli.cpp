@@ -141,6 +141,53 @@ int swiftlet_main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 10000.0));
   events_render_cmd->add_flag("--json", events_render.json, "the counts as one JSON object");
 
+  LatencyArgs latency;
+  CLI::App* latency_cmd =
+      app.add_subcommand("latency", "the perception-latency model of App. C: how fast is safe given range, latency, agility");
+  latency_cmd->require_subcommand(1);
+  CLI::App* latency_table_cmd =
+      latency_cmd->add_subcommand("table", "Table C.1 recomputed beside the printed values, with a match column");
+  latency_table_cmd->add_flag("--json", latency.json, "one JSON object per table row and line");
+  const auto add_model_options = [&latency](CLI::App* c) {
+    c->add_option("--range", latency.range_m, "sensing range s, m (or from the --sensor's camera)");
+    c->add_option("--latency", latency.latency_s,
+                  "perception latency tau, s (or the --sensor's bounds; event: processing added to (C.14))");
+    c->add_option("--accel", latency.accel_mps2, "maximum lateral acceleration u_2, m/s^2 (required)");
+    c->add_option("--radius", latency.radius_m,
+                  "lateral distance r to clear, obstacle plus robot half-size, m (default 0.75, C.4.3)");
+    c->add_option("--sensor", latency.sensor, "mono | stereo | event: range and latency from the camera below");
+    c->add_option("--obstacle-size", latency.obstacle_size_m, "mono/event range: obstacle width r_o, m (default 0.5)");
+    c->add_option("--fov-deg", latency.fov_deg, "mono/event range: horizontal field of view, deg");
+    c->add_option("--resolution-px", latency.resolution_px, "mono/event range: horizontal resolution, px");
+    c->add_option("--pixels-needed", latency.pixels_needed_px, "mono range: pixels N the obstacle must span");
+    c->add_option("--focal-px", latency.focal_px, "stereo range, event latency: focal length, px");
+    c->add_option("--baseline", latency.baseline_m, "stereo range: baseline b, m");
+    c->add_option("--disparity-error-px", latency.disparity_error_px, "stereo range: disparity error, px (default 1)");
+    c->add_option("--depth-error", latency.depth_error, "stereo range: allowed depth error k, fraction (default 0.05)");
+    c->add_option("--frame-rate", latency.frame_rate_hz, "mono/stereo latency: frame rate, Hz");
+    c->add_option("--exposure", latency.exposure_s, "mono latency: exposure time, s (default 0)");
+    c->add_option("--transfer-time", latency.transfer_s, "mono latency: frame transfer time, s (default 0)");
+    c->add_option("--frames-needed", latency.frames_needed, "mono latency: frames to detect (default 2)");
+    c->add_option("--datasheet-latency", latency.datasheet_latency_s, "stereo latency: worst case, s");
+    c->add_option("--event-shift-px", latency.event_shift_px, "event: image motion that fires an event, px (default 1)");
+    c->add_option("--obstacle-radius", latency.obstacle_radius_m,
+                  "event latency: the edge's offset r_o from the optical axis, m (default 0.5)");
+    c->add_flag("--json", latency.json, "as one JSON object");
+  };
+  CLI::App* latency_tolerance_cmd =
+      latency_cmd->add_subcommand("tolerance", "the largest latency that still avoids at --speed (C.8)");
+  latency_tolerance_cmd->add_option("--speed", latency.speed_mps, "forward speed v_1, m/s (required)");
+  add_model_options(latency_tolerance_cmd);
+  CLI::App* latency_speed_cmd = latency_cmd->add_subcommand("speed", "the largest safe speed (C.9; event: with C.14)");
+  add_model_options(latency_speed_cmd);
+  CLI::App* latency_sensitivity_cmd =
+      latency_cmd->add_subcommand("sensitivity", "partial derivatives and elasticities of the safe speed (Sec. C.7)");
+  add_model_options(latency_sensitivity_cmd);
+  CLI::App* latency_plot_cmd =
+      latency_cmd->add_subcommand("plot", "draw Fig. C.3, C.4, C.5 or C.10 (PNG, with its CSV and JSON beside it)");
+  latency_plot_cmd->add_option("figure", latency.figure, "c3 | c4 | c5 | c10");
+  latency_plot_cmd->add_option("--out", latency.out, "the picture to write (.png)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -174,6 +221,13 @@ int swiftlet_main(int argc, char** argv) {
     if (detect_gap_cmd->parsed()) rc = run_detect_gap(detect_gap);
     if (events_stats_cmd->parsed()) rc = run_events_stats(events_stats);
     if (events_render_cmd->parsed()) rc = run_events_render(events_render);
+    for (CLI::App* c : {latency_table_cmd, latency_tolerance_cmd, latency_speed_cmd, latency_sensitivity_cmd,
+                        latency_plot_cmd}) {
+      if (c->parsed()) {
+        latency.command = c->get_name();
+        rc = run_latency(latency);
+      }
+    }
   } catch (const std::exception& e) {
     // Start-up failures (a model that cannot be built from valid-looking parameters) end here.
     std::cerr << "swiftlet: error: " << e.what() << "\n";

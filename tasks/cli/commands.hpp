@@ -3,6 +3,7 @@
 // 0 success, 1 mission failed (or replay mismatch), 2 bad input (message already printed).
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,24 @@ struct EventsRenderArgs {
   bool json = false;
 };
 int run_events_render(const EventsRenderArgs& args);
+
+// `swiftlet latency table|tolerance|speed|sensitivity|plot` (tasks/cli/latency_command.cpp): the
+// perception-latency model of App. C. An option left empty was not given; run_latency checks
+// what each command and sensor needs, and refuses camera options the sensor does not use.
+struct LatencyArgs {
+  std::string command;  // table, tolerance, speed, sensitivity, plot
+  bool json = false;
+  std::optional<double> range_m, latency_s, speed_mps, accel_mps2, radius_m;
+  std::string sensor;  // empty, mono, stereo or event
+  // Sensing range: mono (C.10) and event (C.11.1) from the image, stereo (C.11) from the rig.
+  std::optional<double> obstacle_size_m, fov_deg, resolution_px, pixels_needed_px;
+  std::optional<double> focal_px, baseline_m, disparity_error_px, depth_error;
+  // Latency: frame cameras' bounds (C.9.2, C.10.2); the event camera's edge (C.12-C.14).
+  std::optional<double> frame_rate_hz, exposure_s, transfer_s, frames_needed, datasheet_latency_s;
+  std::optional<double> event_shift_px, obstacle_radius_m;
+  std::string figure, out;  // plot: c3, c4, c5 or c10, and the PNG
+};
+int run_latency(const LatencyArgs& args);
 
 // Prints "swiftlet: error: MESSAGE" and returns kExitBadInput.
 int bad_input(const std::string& message);

@@ -37,7 +37,8 @@ ALLOWED = {
 TARGETS = {
     "swiftlet_core_msg": "core_msg", "swiftlet_core": "core",
     "swiftlet_control": "pipelines", "swiftlet_estimation": "pipelines", "swiftlet_planning": "pipelines",
-    "swiftlet_mission": "pipelines", "swiftlet_perception": "pipelines", "swiftlet_pipelines": "pipelines",
+    "swiftlet_mission": "pipelines", "swiftlet_perception": "pipelines", "swiftlet_analysis": "pipelines",
+    "swiftlet_pipelines": "pipelines",
     "swiftlet_drivers": "drivers", "swiftlet_drivers_events": "drivers", "swiftlet_tasks": "tasks", "swiftlet_sim": "sim",
     "swiftlet_cli": "cli", "swiftlet": "cli",
 }
