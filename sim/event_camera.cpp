@@ -23,6 +23,7 @@ EventCameraEmulator::EventCameraEmulator(int width, int height, const EventCamer
       width_(width),
       height_(height),
       rng_(seed),
+      rect_spans_(width, height),
       refractory_ns_(s_to_ns(params.refractory_s)),
       dt_min_ns_(std::max<int64_t>(1, s_to_ns(params.dt_min_s))),
       dt_max_ns_(std::max<int64_t>(1, s_to_ns(std::max(params.dt_min_s, params.dt_max_s)))),
@@ -46,7 +47,14 @@ EventCameraEmulator::EventCameraEmulator(int width, int height, const EventCamer
 }
 
 EventCameraEmulator::Verdict EventCameraEmulator::add_frame(const GrayImage& image, int64_t t_ns,
-                                                            const PixelRect& region_in) {
+                                                            const PixelRect& region) {
+  rect_spans_.clear();
+  if (image.width == width_ && image.height == height_) rect_spans_.add(region);
+  return add_frame(image, t_ns, rect_spans_);
+}
+
+EventCameraEmulator::Verdict EventCameraEmulator::add_frame(const GrayImage& image, int64_t t_ns,
+                                                            const RowSpans& region_in) {
   n_events_ = 0;
   if (!started_) {
     // The references start at the first render: a camera switched on fires nothing.
@@ -65,14 +73,22 @@ EventCameraEmulator::Verdict EventCameraEmulator::add_frame(const GrayImage& ima
   }
   if (t_ns <= t_last_ns_) return Verdict::Accepted;  // nothing new
   const bool has_image = image.width == width_ && image.height == height_;
-  const PixelRect region = has_image ? region_in.clipped(width_, height_) : PixelRect{};
+  if (has_image && (region_in.width() != width_ || region_in.height() != height_)) {
+    throw std::invalid_argument("EventCameraEmulator: the region is not of the sensor's size");
+  }
+  const RowSpans& region = has_image ? region_in : rect_spans_;  // (empty without an image)
+  if (!has_image) rect_spans_.clear();
+  const PixelRect bounds = region.bounds();
 
   // The largest change of any pixel since the last render decides refinement and the next step.
   float max_dl = 0.0f;
-  for (int y = region.y0; y <= region.y1; ++y) {
+  for (int y = bounds.y0; y <= bounds.y1; ++y) {
     const uint8_t* row = image.row(y);
     const float* prev = l_prev_.data() + index(0, y);
-    for (int x = region.x0; x <= region.x1; ++x) max_dl = std::max(max_dl, std::abs(log_lut_[row[x]] - prev[x]));
+    for (int k = 0, n = region.runs(y); k < n; ++k) {
+      const RowSpans::Run run = region.run(y, k);
+      for (int x = run.x0; x <= run.x1; ++x) max_dl = std::max(max_dl, std::abs(log_lut_[row[x]] - prev[x]));
+    }
   }
   const int64_t dt_ns = t_ns - t_last_ns_;
   if (max_dl > static_cast<float>(params_.max_crossings) * c_nominal_ && dt_ns / 2 >= dt_min_ns_) {
@@ -137,49 +153,56 @@ void EventCameraEmulator::add_noise(int64_t t0_ns, int64_t t1_ns) {
   }
 }
 
-void EventCameraEmulator::add_signal(const GrayImage& image, const PixelRect& region, int64_t t0_ns, int64_t t1_ns) {
-  const double span = static_cast<double>(t1_ns - t0_ns);
-  for (int y = region.y0; y <= region.y1; ++y) {
+void EventCameraEmulator::add_signal(const GrayImage& image, const RowSpans& region, int64_t t0_ns, int64_t t1_ns) {
+  const PixelRect bounds = region.bounds();
+  for (int y = bounds.y0; y <= bounds.y1; ++y) {
     const uint8_t* row = image.row(y);
-    for (int x = region.x0; x <= region.x1; ++x) {
-      const size_t i = index(x, y);
-      const float l1 = log_lut_[row[x]];
-      const float l0 = l_prev_[i];
-      l_prev_[i] = l1;
-      float ref = l_ref_[i];
-      const float con = c_on_[i], coff = c_off_[i];
-      if (l1 - ref < con && ref - l1 < coff) continue;  // no threshold reached: the common case
-      const float slope = l1 - l0;
-      bool held = false;
-      for (;;) {
-        int polarity = 0;
-        float level = 0.0f;
-        if (l1 - ref >= con) {
-          polarity = 1;
-          level = ref + con;
-        } else if (ref - l1 >= coff) {
-          polarity = -1;
-          level = ref - coff;
-        } else {
-          break;
-        }
-        // Linear L between the renders; a level already passed before t0 (the reference lagged
-        // behind during a refractory period) fires at t0.
-        const double frac = slope != 0.0f ? std::clamp(static_cast<double>(level - l0) / slope, 0.0, 1.0) : 0.0;
-        int64_t t = t0_ns + std::llround(frac * span);
-        const int64_t ready = t_fire_ns_[i] + refractory_ns_;
-        if (t < ready) {
-          t = ready;
-          if (!held) ++stats_.refractory_held;
-          held = true;
-        }
-        if (t > t1_ns) break;  // still blind at the end of the interval: the crossing waits
-        emit(t, x, y, polarity);
-        t_fire_ns_[i] = t;
-        ref = level;
-      }
-      l_ref_[i] = ref;
+    for (int k = 0, n = region.runs(y); k < n; ++k) {
+      add_signal_run(row, y, region.run(y, k), t0_ns, t1_ns);
     }
+  }
+}
+
+void EventCameraEmulator::add_signal_run(const uint8_t* row, int y, RowSpans::Run run, int64_t t0_ns, int64_t t1_ns) {
+  const double span = static_cast<double>(t1_ns - t0_ns);
+  for (int x = run.x0; x <= run.x1; ++x) {
+    const size_t i = index(x, y);
+    const float l1 = log_lut_[row[x]];
+    const float l0 = l_prev_[i];
+    l_prev_[i] = l1;
+    float ref = l_ref_[i];
+    const float con = c_on_[i], coff = c_off_[i];
+    if (l1 - ref < con && ref - l1 < coff) continue;  // no threshold reached: the common case
+    const float slope = l1 - l0;
+    bool held = false;
+    for (;;) {
+      int polarity = 0;
+      float level = 0.0f;
+      if (l1 - ref >= con) {
+        polarity = 1;
+        level = ref + con;
+      } else if (ref - l1 >= coff) {
+        polarity = -1;
+        level = ref - coff;
+      } else {
+        break;
+      }
+      // Linear L between the renders; a level already passed before t0 (the reference lagged
+      // behind during a refractory period) fires at t0.
+      const double frac = slope != 0.0f ? std::clamp(static_cast<double>(level - l0) / slope, 0.0, 1.0) : 0.0;
+      int64_t t = t0_ns + std::llround(frac * span);
+      const int64_t ready = t_fire_ns_[i] + refractory_ns_;
+      if (t < ready) {
+        t = ready;
+        if (!held) ++stats_.refractory_held;
+        held = true;
+      }
+      if (t > t1_ns) break;  // still blind at the end of the interval: the crossing waits
+      emit(t, x, y, polarity);
+      t_fire_ns_[i] = t;
+      ref = level;
+    }
+    l_ref_[i] = ref;
   }
 }
 

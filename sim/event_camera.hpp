@@ -19,7 +19,7 @@
 // that shows a pixel changed by more than max_crossings thresholds is refused (Refine) and the
 // caller renders at the interval's midpoint instead, down to dt_min_s.
 //
-// Region of interest: a render may cover only a rectangle (the caller promises that no pixel
+// Region of interest: a render may cover only a rectangle or one run of columns per row (the caller promises that no pixel
 // outside it changed since the last accepted render; see sim_event_camera_task.hpp for the rule).
 // Pixels outside keep their state; noise events still fire everywhere.
 //
@@ -37,6 +37,7 @@
 #include "core/msg/event.hpp"
 #include "sim/render/gray_image.hpp"
 #include "sim/render/pixel_rect.hpp"
+#include "sim/render/row_spans.hpp"
 
 namespace swiftlet::sim {
 
@@ -100,6 +101,8 @@ class EventCameraEmulator {
   // first one must cover the whole image and only sets the references. Accepted: the events of
   // (last, t_ns] are in events(). Refine: nothing changed; render at next_render_ns() instead.
   Verdict add_frame(const GrayImage& image, int64_t t_ns, const PixelRect& region);
+  // The same for a region of one run of columns per row (of the sensor's size).
+  Verdict add_frame(const GrayImage& image, int64_t t_ns, const RowSpans& region);
   // An interval over which the caller knows nothing changed (nothing rendered): noise only.
   void advance(int64_t t_ns) { add_frame(GrayImage{}, t_ns, PixelRect{}); }
 
@@ -110,6 +113,8 @@ class EventCameraEmulator {
   std::span<const msg::Event> events() const { return {events_.data(), n_events_}; }
   const Stats& stats() const { return stats_; }
   const EventCameraParams& params() const { return params_; }
+  // L of each 8-bit value.
+  const float* log_lut() const { return log_lut_.data(); }
   int width() const { return width_; }
   int height() const { return height_; }
   // The pixel's drawn thresholds (tests).
@@ -120,7 +125,8 @@ class EventCameraEmulator {
   size_t index(int x, int y) const { return static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x); }
   void emit(int64_t t_ns, int x, int y, int polarity);
   void add_noise(int64_t t0_ns, int64_t t1_ns);
-  void add_signal(const GrayImage& image, const PixelRect& region, int64_t t0_ns, int64_t t1_ns);
+  void add_signal(const GrayImage& image, const RowSpans& region, int64_t t0_ns, int64_t t1_ns);
+  void add_signal_run(const uint8_t* row, int y, RowSpans::Run run, int64_t t0_ns, int64_t t1_ns);
 
   EventCameraParams params_;
   int width_, height_;
@@ -129,6 +135,7 @@ class EventCameraEmulator {
   std::vector<float> l_prev_, l_ref_, c_on_, c_off_;
   std::vector<int64_t> t_fire_ns_;  // last event per pixel
   std::vector<msg::Event> events_;
+  RowSpans rect_spans_;  // a rectangle's spans (the PixelRect overload)
   size_t n_events_ = 0;
   bool started_ = false;
   int64_t t_last_ns_ = 0, t_next_ns_ = 0;

@@ -51,13 +51,6 @@ PixelRect sphere_region(const msg::CameraDescription& camera, const Eigen::Isome
   return box.clipped(camera.width_px, camera.height_px);
 }
 
-double camera_motion_px(const msg::CameraDescription& camera, const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b,
-                        double min_depth_m) {
-  const double f = std::max(camera.fx_px, camera.fy_px);
-  const double angle = Eigen::AngleAxisd(T_a.linear().transpose() * T_b.linear()).angle();
-  return f * (angle + (T_b.translation() - T_a.translation()).norm() / min_depth_m);
-}
-
 SimEventCameraTask::SimEventCameraTask(const Scene& scene, Channel<ThrownObjectsSnapshot>* objects,
                                        std::span<const msg::CameraDescription> cameras,
                                        const EventCameraSimParams& params, uint64_t seed,
@@ -116,7 +109,7 @@ Eigen::Isometry3d SimEventCameraTask::T_WB_at(int64_t t_ns) const {
   return T;
 }
 
-PixelRect SimEventCameraTask::region(const Cam& cam, const Eigen::Isometry3d& T_WC_prev, int64_t t_prev_ns,
+PixelRect SimEventCameraTask::objects_region(const Cam& cam, const Eigen::Isometry3d& T_WC_prev, int64_t t_prev_ns,
                                      const Eigen::Isometry3d& T_WC, int64_t t_ns) const {
   PixelRect r;
   const ThrownObjectsSnapshot& objects = objects_.now();
@@ -165,32 +158,42 @@ void SimEventCameraTask::run(Cam& cam, int64_t now_ns) {
     const Eigen::Isometry3d T_WC = T_WC_at(now_ns);
     scene_at(now_ns);
     emu.add_frame(cam.renderer.render(scene_, T_WC, cam.frame++), now_ns, all);
-    cam.T_WC_full = T_WC;
+    cam.T_WC_full = cam.T_WC_static = T_WC;
+    cam.change.reset(cam.renderer.image(), emu.log_lut());
     ++cam.stats.renders_full;
     return;
   }
   while (emu.next_render_ns() <= now_ns) {
     const int64_t t = emu.next_render_ns(), t_prev = emu.last_render_ns();
     const Eigen::Isometry3d T_WC = T_WC_at(t);
-    const bool still = params_.roi && camera_motion_px(cam.desc, cam.T_WC_full, T_WC, params_.roi_min_depth_m) <=
-                                          params_.roi_max_motion_px;
-    const PixelRect roi = still ? region(cam, T_WC_at(t_prev), t_prev, T_WC, t) : all;
+    RowSpans& spans = cam.spans;
+    spans.clear();
+    const double moved = cam.motion.px(cam.T_WC_static, T_WC, params_.roi_min_depth_m);
+    const double moved_full = cam.motion.px(cam.T_WC_full, T_WC, params_.roi_min_depth_m);
+    const bool frozen = moved <= params_.roi_max_motion_px;
+    if (!params_.roi || (!frozen && moved_full > params_.static_max_motion_px)) {
+      spans.fill();
+    } else {
+      if (!frozen) cam.change.changeable(moved_full, params_.static_tolerance, spans);
+      spans.add(objects_region(cam, T_WC_at(t_prev), t_prev, T_WC, t));
+    }
     EventCameraEmulator::Verdict v = EventCameraEmulator::Verdict::Accepted;
-    if (roi.empty()) {
+    if (spans.empty()) {
       emu.advance(t);
       ++cam.stats.renders_skipped;
     } else {
       scene_at(t);
-      const bool full = roi == all;
-      v = emu.add_frame(full ? cam.renderer.render(scene_, T_WC, cam.frame++)
-                             : cam.renderer.render(scene_, T_WC, cam.frame++, roi),
-                        t, roi);
-      if (full) {
+      v = emu.add_frame(cam.renderer.render(scene_, T_WC, cam.frame++, spans), t, spans);
+      if (v == EventCameraEmulator::Verdict::Accepted && !frozen) cam.T_WC_static = T_WC;
+      if (spans.full()) {
         ++cam.stats.renders_full;
-        if (v == EventCameraEmulator::Verdict::Accepted) cam.T_WC_full = T_WC;
+        if (v == EventCameraEmulator::Verdict::Accepted) {
+          cam.T_WC_full = cam.T_WC_static = T_WC;
+          cam.change.reset(cam.renderer.image(), emu.log_lut());
+        }
       } else {
         ++cam.stats.renders_roi;
-        cam.stats.roi_pixels += static_cast<uint64_t>(roi.area());
+        cam.stats.roi_pixels += static_cast<uint64_t>(spans.area());
       }
     }
     if (v == EventCameraEmulator::Verdict::Accepted) collect(cam);

@@ -7,15 +7,20 @@
 // before it when a render is refined), at poses interpolated between the truth samples and with
 // the thrown objects where free flight puts them. Drops are counted, never hidden.
 //
-// Region of interest ("render only where the brightness can change"): while the camera has moved
-// by less than roi_max_motion_px of image motion since the last full render (rotation angle · f
-// plus translation / roi_min_depth_m · f), the static world is taken as frozen and only the
-// rectangle around the thrown objects is rendered: the projections of their bounding spheres at
-// the previous render and at this one (a sphere sweeping between two positions stays within the
-// box of both, the projection of a segment being a segment), plus roi_margin_px for the
-// anti-aliased rim. An object not entirely in front of the camera, or more motion, renders the
-// full frame; no object in flight and no motion renders nothing (noise only). For a still camera
-// this gives exactly the events of full renders (tests/unit/sim/event_camera_test.cpp).
+// Render only where the brightness can change. While the camera has moved by at most
+// roi_max_motion_px of image motion (MotionBound: any scene point at least roi_min_depth_m away
+// moved that little in the image) since the static world was last rendered, the static world is
+// taken as frozen. Beyond, against the last full render (the reference): up to
+// static_max_motion_px, only where the static world can have changed is rendered
+// (StaticChangeMap: tiles whose neighbourhood in the reference spans more than static_tolerance
+// in log intensity, and the border band); beyond, the full frame, which becomes the reference.
+// To either is added the rectangle around the thrown objects: the projections of their bounding
+// spheres at the previous render and at this one (a sphere sweeping between two positions stays
+// within the box of both, the projection of a segment being a segment), plus roi_margin_px for
+// the anti-aliased rim. An object not entirely in front of the camera renders the full frame;
+// nothing that can change renders nothing (noise only). For a still camera this gives exactly
+// the events of full renders, for a moving one those of full renders to within the tolerance
+// (tests/unit/sim/event_camera_test.cpp).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -33,7 +38,9 @@
 #include "sim/event_camera.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/pixel_rect.hpp"
+#include "sim/render/row_spans.hpp"
 #include "sim/render/scene.hpp"
+#include "sim/static_change_map.hpp"
 #include "sim/thrown_objects.hpp"
 
 namespace swiftlet::sim {
@@ -45,8 +52,10 @@ struct EventCameraSimParams {
   EventCameraParams emulator;
   bool roi = true;
   double roi_margin_px = 4.0;
-  double roi_max_motion_px = 0.25;
+  double roi_max_motion_px = 0.75;
   double roi_min_depth_m = 1.0;
+  double static_max_motion_px = 8.0;
+  double static_tolerance = 0.0;
   int threads = 1;  // rendering threads per camera (ROI renders are small: one is usually best)
 
   template <class V> void visit(V& v) {
@@ -57,9 +66,16 @@ struct EventCameraSimParams {
     v.num("roi_max_motion_px", roi_max_motion_px, 0.0, 10.0,
           "camera motion since the last full render (as image motion) below which only the ROI is rendered, px");
     v.num("roi_min_depth_m", roi_min_depth_m, 0.05, 100.0, "nearest scene depth assumed by the motion rule, m");
+    v.num("static_max_motion_px", static_max_motion_px, 0.0, 64.0,
+          "camera motion since the last full render up to which only where the static world can change is rendered, px");
+    v.num("static_tolerance", static_tolerance, 0.0, 1.0,
+          "log-intensity spread of a neighbourhood of the last full render taken as uniform (not re-rendered)");
     v.num("threads", threads, 1, 8, "rendering threads per camera");
   }
-  template <class R> void valid(R& report) const { emulator.valid(report); }
+  template <class R> void valid(R& report) const {
+    emulator.valid(report);
+    if (static_max_motion_px < roi_max_motion_px) report("static_max_motion_px", "must be >= roi_max_motion_px");
+  }
 };
 
 // The rig's cameras as the task takes them: the mono camera, or the stereo pair top then bottom.
@@ -74,18 +90,13 @@ inline std::vector<msg::CameraDescription> event_cameras(const msg::EventCameraR
 PixelRect sphere_region(const msg::CameraDescription& camera, const Eigen::Isometry3d& T_WC, const Eigen::Vector3d& c_W,
                         double r, double margin_px, bool& whole);
 
-// Image motion, in pixels, that the camera's move from T_a to T_b can cause at depths beyond
-// min_depth_m: rotation angle · f + translation / min_depth · f.
-double camera_motion_px(const msg::CameraDescription& camera, const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b,
-                        double min_depth_m);
-
 class SimEventCameraTask final : public Task {
  public:
   struct Stats {
     uint64_t renders_full = 0;
-    uint64_t renders_roi = 0;
+    uint64_t renders_roi = 0;      // partial: the objects' rectangle and where the static world can change
     uint64_t renders_skipped = 0;  // nothing could change: no render (noise only)
-    uint64_t roi_pixels = 0;       // pixels of the ROI renders
+    uint64_t roi_pixels = 0;       // pixels of the partial renders
     uint64_t packets = 0;
     uint64_t packets_dropped = 0;  // the channel was full
     uint64_t events_dropped = 0;   // in dropped packets (the emulator counts its own overflows)
@@ -110,13 +121,24 @@ class SimEventCameraTask final : public Task {
   struct Cam {
     Cam(const msg::CameraDescription& d, const RenderParams& rp, int w, int h, const EventCameraParams& ep, uint64_t seed,
         Channel<msg::EventPacket>& o, uint8_t index)
-        : desc(d), renderer(d, rp, seed), emulator(w, h, ep, seed + 1), out(o), id(index) {}
+        : desc(d),
+          renderer(d, rp, seed),
+          emulator(w, h, ep, seed + 1),
+          motion(d),
+          change(w, h),
+          spans(w, h),
+          out(o),
+          id(index) {}
     msg::CameraDescription desc;
     CameraRenderer renderer;
     EventCameraEmulator emulator;
+    MotionBound motion;
+    StaticChangeMap change;  // of the last full render
+    RowSpans spans;          // what the next render covers
     Channel<msg::EventPacket>& out;
     uint8_t id;
-    Eigen::Isometry3d T_WC_full = Eigen::Isometry3d::Identity();  // at the last full render
+    Eigen::Isometry3d T_WC_full = Eigen::Isometry3d::Identity();    // at the last full render (the reference)
+    Eigen::Isometry3d T_WC_static = Eigen::Isometry3d::Identity();  // the static world was last rendered at
     uint64_t frame = 0;
     uint64_t seq = 0;
     msg::EventPacket packet;
@@ -129,7 +151,7 @@ class SimEventCameraTask final : public Task {
   };
 
   Eigen::Isometry3d T_WB_at(int64_t t_ns) const;
-  PixelRect region(const Cam& cam, const Eigen::Isometry3d& T_WC_prev, int64_t t_prev_ns, const Eigen::Isometry3d& T_WC,
+  PixelRect objects_region(const Cam& cam, const Eigen::Isometry3d& T_WC_prev, int64_t t_prev_ns, const Eigen::Isometry3d& T_WC,
                    int64_t t_ns) const;
   void run(Cam& cam, int64_t now_ns);
   void collect(Cam& cam);

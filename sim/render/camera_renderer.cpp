@@ -40,6 +40,7 @@ CameraRenderer::CameraRenderer(const msg::CameraDescription& camera, const Rende
       params_(params),
       seed_(seed),
       image_(camera.width_px, camera.height_px),
+      rect_spans_(camera.width_px, camera.height_px),
       noise_(std::make_unique<PixelNoise>()),
       pix_rad_(static_cast<float>(1.0 / std::min(camera.fx_px, camera.fy_px))),
       pool_(std::clamp(params.threads, 1, 64)) {
@@ -95,7 +96,18 @@ const GrayImage& CameraRenderer::render(const Scene& scene, const Eigen::Isometr
 
 const GrayImage& CameraRenderer::render(const Scene& scene, const Eigen::Isometry3d& T_WC, uint64_t frame_index,
                                         const PixelRect& region) {
-  region_ = region.clipped(image_.width, image_.height);
+  rect_spans_.clear();
+  rect_spans_.add(region);
+  return render(scene, T_WC, frame_index, rect_spans_);
+}
+
+const GrayImage& CameraRenderer::render(const Scene& scene, const Eigen::Isometry3d& T_WC, uint64_t frame_index,
+                                        const RowSpans& spans) {
+  if (spans.width() != image_.width || spans.height() != image_.height) {
+    throw std::invalid_argument("render: the row spans are not of the image's size");
+  }
+  spans_ = &spans;
+  region_ = spans.bounds();
   if (region_.empty()) return image_;
   n_poses_ = 1;
   n_planes_ = static_cast<int>(scene.planes.size());
@@ -111,7 +123,9 @@ const GrayImage& CameraRenderer::render(const Scene& scene, const Eigen::Isometr
 
 const GrayImage& CameraRenderer::render(const Scene& scene, const Eigen::Isometry3d& T_WC_open,
                                         const Eigen::Isometry3d& T_WC_close, uint64_t frame_index) {
-  region_ = PixelRect::full(image_.width, image_.height);
+  rect_spans_.fill();
+  spans_ = &rect_spans_;
+  region_ = rect_spans_.bounds();
   n_poses_ = params_.blur_samples;
   n_planes_ = static_cast<int>(scene.planes.size());
   n_spheres_ = static_cast<int>(scene.spheres.size());
@@ -322,10 +336,18 @@ void CameraRenderer::row_job(void* self, int thread, int row_begin, int row_end)
 // One row in three passes: trace every surface over the row (nearest two per pixel), shade, and
 // expose (noise, quantization). Pixels never depend on each other, so rows can go to any thread.
 void CameraRenderer::render_row(int y, RowScratch& r) {
+  for (int k = 0, n = spans_->runs(y); k < n; ++k) {
+    const RowSpans::Run run = spans_->run(y, k);
+    render_run(y, run.x0, run.x1, r);
+  }
+}
+
+// Pixels rx0..rx1 of row y.
+void CameraRenderer::render_run(int y, int rx0, int rx1, RowScratch& r) {
   const int w = image_.width, w4 = padded(w), h = image_.height;
   const bool pinhole = camera_.model == msg::CameraDescription::Model::Pinhole;
-  // The scratch lanes the region touches (whole 4-pixel lanes, as the tracers and expose read).
-  const int xa = region_.x0 & ~3, xb = std::min(w4, (region_.x1 + 4) & ~3);
+  // The scratch lanes the run touches (whole 4-pixel lanes, as the tracers and expose read).
+  const int xa = rx0 & ~3, xb = std::min(w4, (rx1 + 4) & ~3);
   RowRays rays{};
   if (pinhole) {
     std::fill(r.dy.begin(), r.dy.end(), static_cast<float>((y - camera_.cy_px) / camera_.fy_px));  // [0]: the row's y
@@ -362,8 +384,8 @@ void CameraRenderer::render_row(int y, RowScratch& r) {
     std::fill(r.id1.begin() + xa, r.id1.begin() + xb, -1);
     std::fill(r.id2.begin() + xa, r.id2.begin() + xb, -1);
     // The fisheye traces only the pixels inside its image circle; both only the region's.
-    const int lit0 = std::max(region_.x0, pinhole ? 0 : lit_x0_[static_cast<size_t>(y)]);
-    const int lit1 = std::min(region_.x1, pinhole ? w - 1 : lit_x1_[static_cast<size_t>(y)]);
+    const int lit0 = std::max(rx0, pinhole ? 0 : lit_x0_[static_cast<size_t>(y)]);
+    const int lit1 = std::min(rx1, pinhole ? w - 1 : lit_x1_[static_cast<size_t>(y)]);
     const PlaneC* planes = planes_c_.data() + static_cast<ptrdiff_t>(k) * n_planes_;
     for (int i = 0; i < n_planes_; ++i) {
       const PlaneC& p = planes[i];
@@ -389,8 +411,8 @@ void CameraRenderer::render_row(int y, RowScratch& r) {
     }
     // Runs of pixels fully covered by one textured plane sample their texture in one tight loop;
     // the rest (edges, spheres, plain planes, background) pixel by pixel.
-    const int end = region_.x1 + 1;
-    for (int x = region_.x0; x < end;) {
+    const int end = rx1 + 1;
+    for (int x = rx0; x < end;) {
       const auto j = static_cast<size_t>(x);
       const int id = r.id1[j];
       if (id >= 0 && id < n_planes_ && r.c1[j] >= 1.0f) {
@@ -423,11 +445,11 @@ void CameraRenderer::render_row(int y, RowScratch& r) {
       ++x;
     }
   }
-  expose(y, r);
+  expose(y, rx0, rx1, r);
 }
 
 // Noise and quantization, four pixels at a time: one counter hash gives the four noise samples.
-void CameraRenderer::expose(int y, RowScratch& r) {
+void CameraRenderer::expose(int y, int rx0, int rx1, RowScratch& r) {
   using namespace simd4;
   const int w = image_.width, w4 = padded(w);
   uint8_t* out = image_.row(y);
@@ -436,9 +458,9 @@ void CameraRenderer::expose(int y, RowScratch& r) {
   const f4 inv_poses = splat(1.0f / static_cast<float>(n_poses_));
   const f4 zero = splat(0.0f), top = splat(255.0f), half = splat(0.5f);
   const uint64_t group0 = static_cast<uint64_t>(y) * static_cast<uint64_t>(w4 / 4);
-  // Whole 4-pixel groups (the noise is drawn per group), written only inside the region.
-  const int x_end = region_.x1 + 1;
-  for (int x = region_.x0 & ~3; x < x_end; x += 4) {
+  // Whole 4-pixel groups (the noise is drawn per group), written only inside the run.
+  const int x_end = rx1 + 1;
+  for (int x = rx0 & ~3; x < x_end; x += 4) {
     f4 v = load(r.radiance.data() + x) * inv_poses;
     if (lit != nullptr) v *= load(lit + x);  // black outside the fisheye's image circle
     if (params_.noise_sigma_dn > 0.0) {
@@ -448,7 +470,7 @@ void CameraRenderer::expose(int y, RowScratch& r) {
     }
     v = min(max(v, zero), top) + half;
     const i4 q = __builtin_convertvector(v, i4);
-    const int i0 = std::max(0, region_.x0 - x), n = std::min(4, std::min(w, x_end) - x);
+    const int i0 = std::max(0, rx0 - x), n = std::min(4, std::min(w, x_end) - x);
     for (int i = i0; i < n; ++i) out[x + i] = static_cast<uint8_t>(q[i]);
   }
 }

@@ -13,8 +13,9 @@
 // (seed, frame index, pixel) (pixel_noise.hpp). Motion blur averages `blur_samples` renders at
 // poses interpolated over the exposure (the scene itself is frozen during one exposure).
 //
-// A render may cover only a region of interest (the event camera renders where brightness can
-// change): its pixels come out as in a full render, the rest of the image keeps what it had.
+// A render may cover only a region of interest, a rectangle or a run of columns per row (the
+// event camera renders where brightness can change): its pixels come out as in a full render,
+// the rest of the image keeps what it had.
 // Rows are split between `threads` threads (row_pool.hpp) created at construction; the output
 // image is allocated once. A render does not allocate unless the scene grew since the last one.
 // Not thread-safe: one caller at a time.
@@ -31,6 +32,7 @@
 #include "sim/render/pixel_noise.hpp"
 #include "sim/render/pixel_rect.hpp"
 #include "sim/render/row_pool.hpp"
+#include "sim/render/row_spans.hpp"
 #include "sim/render/scene.hpp"
 
 namespace swiftlet::sim {
@@ -64,6 +66,9 @@ class CameraRenderer {
   // The same, only the pixels of `region` (clipped to the image); the others keep their values.
   const GrayImage& render(const Scene& scene, const Eigen::Isometry3d& T_WC, uint64_t frame_index,
                           const PixelRect& region);
+  // The same, only the pixels of `spans` (of the image's size; held only during the call).
+  const GrayImage& render(const Scene& scene, const Eigen::Isometry3d& T_WC, uint64_t frame_index,
+                          const RowSpans& spans);
   // An exposure from T_WC_open to T_WC_close: blur_samples renders at the mid-points of equal
   // sub-intervals (position linear, attitude slerp), averaged.
   const GrayImage& render(const Scene& scene, const Eigen::Isometry3d& T_WC_open,
@@ -133,7 +138,8 @@ class CameraRenderer {
   void render_all(const Scene& scene, uint64_t frame_index);
   static void row_job(void* self, int thread, int row_begin, int row_end);
   void render_row(int y, RowScratch& r);
-  void expose(int y, RowScratch& r);
+  void render_run(int y, int rx0, int rx1, RowScratch& r);
+  void expose(int y, int rx0, int rx1, RowScratch& r);
   template <bool kPinhole>
   void trace_plane(const PlaneC& p, int id, int x0, int x1, const RowRays& rays, RowScratch& r) const;
   void trace_sphere(const SphereC& s, int id, int k, int x0, int x1, const RowRays& rays, RowScratch& r) const;
@@ -146,6 +152,9 @@ class CameraRenderer {
   RenderParams params_;
   uint64_t seed_;
   GrayImage image_;
+  RowSpans rect_spans_;                // a rectangle's or the full image's spans
+  const RowSpans* spans_ = &rect_spans_;  // the pixels this render covers
+  PixelRect region_;                   // their bounding rectangle
   // Rays in C, one array per component. Pinhole: (x - cx) / fx for one row in dx_ (y and z = 1
   // are per row); fisheye: unit rays of every pixel, rows of ray_stride_ with a 4-ray margin on
   // either side for the differences, and lit_ = 0 outside the image circle.
@@ -160,7 +169,6 @@ class CameraRenderer {
   std::vector<PoseC> poses_c_;
   std::vector<RowScratch> scratch_;  // per thread
   int n_planes_ = 0, n_spheres_ = 0, n_boxes_ = 0, n_poses_ = 1;
-  PixelRect region_;  // the pixels this render covers
   float background_ = 0.0f, ambient_ = 0.0f;
   uint64_t frame_key_ = 0;
   RowPool pool_;

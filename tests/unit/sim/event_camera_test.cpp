@@ -3,7 +3,8 @@
 // ball's silhouette vs the analytic crossing of each threshold, per-pixel threshold statistics
 // and event counts, the refractory period, background activity rates against Poisson bounds,
 // determinism; and the event-camera task: ROI renders give exactly the events of full renders
-// for a still camera while rendering far fewer pixels.
+// for a still camera while rendering far fewer pixels, and partial renders of the static world
+// those of full renders for a moving one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -438,6 +439,65 @@ TEST(SimEventCameraTask, StereoPairTagsItsCamerasAndSeesVerticalDisparity) {
   const double disparity = mean_y(top.events) - mean_y(bottom);
   EXPECT_GT(disparity, 6.0);
   EXPECT_LT(disparity, 14.0);
+}
+
+// A camera turning and rocking over a textured ground under a uniform sky, nothing thrown: the
+// partial renders of where the static world can change (StaticChangeMap) give exactly the events
+// of full renders under the same rule for when the static world is rendered, with far fewer
+// pixels rendered; the sky is never re-rendered.
+struct TurnRun {
+  std::vector<msg::Event> events;
+  SimEventCameraTask::Stats stats;
+};
+
+TurnRun run_turning(double static_max_motion_px) {
+  Scene scene;
+  add_ground(scene, GroundParams{});
+  Channel<msg::StateEstimate> truth("truth", 16);
+  Channel<msg::EventPacket> out("events", 256);
+  Channel<msg::EventPacket>* outs[1] = {&out};
+  EventCameraSimParams ep;
+  ep.static_max_motion_px = static_max_motion_px;
+  const msg::CameraDescription cams[1] = {msg::EventCameraRig{}.mono};
+  SimEventCameraTask task(scene, nullptr, cams, ep, 5, truth, outs);
+  msg::StateEstimate s;
+  s.valid = true;
+  TurnRun run;
+  msg::EventPacket packet;
+  for (int64_t k = 1; k <= 300; ++k) {
+    const int64_t now = k * kNsPerMs;
+    const double t = ns_to_s(now);
+    s.header.stamp_ns = now;
+    s.p_WB = Eigen::Vector3d(0.02 * t, 0.0, 1.5);
+    s.q_WB = Eigen::AngleAxisd(0.4 * t, Eigen::Vector3d::UnitZ()) *
+             Eigen::AngleAxisd(0.03 * std::sin(20.0 * t), Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(0.05 * std::sin(13.0 * t), Eigen::Vector3d::UnitX());
+    truth.push(s);
+    task.step(Tick{now, kNsPerMs, static_cast<uint64_t>(k - 1)});
+    while (out.pop(packet)) run.events.insert(run.events.end(), packet.events.begin(), packet.events.begin() + packet.count);
+  }
+  run.stats = task.stats(0);
+  return run;
+}
+
+TEST(SimEventCameraTask, PartialRendersOfAMovingCameraGiveTheEventsOfFullRenders) {
+  const EventCameraSimParams defaults;
+  const TurnRun full = run_turning(defaults.roi_max_motion_px), partial = run_turning(defaults.static_max_motion_px);
+  ASSERT_GT(full.events.size(), 20000u);
+  EXPECT_EQ(full.stats.renders_roi, 0u);
+  EXPECT_GT(partial.stats.renders_roi, 3 * partial.stats.renders_full);
+  EXPECT_EQ(full.events.size(), partial.events.size());
+  EXPECT_TRUE(same_events(full.events, partial.events));
+  // The sky (the upper part of the image, above the horizon at every pose flown) is left out.
+  const double px_full = static_cast<double>(full.stats.renders_full) * 320 * 240;
+  const double px_partial = static_cast<double>(partial.stats.roi_pixels) + static_cast<double>(partial.stats.renders_full) * 320 * 240;
+  std::printf("full: %llu renders; partial: %llu full + %llu partial (%.0f px each); %zu events\n",
+              static_cast<unsigned long long>(full.stats.renders_full),
+              static_cast<unsigned long long>(partial.stats.renders_full),
+              static_cast<unsigned long long>(partial.stats.renders_roi),
+              static_cast<double>(partial.stats.roi_pixels) / std::max<uint64_t>(1, partial.stats.renders_roi),
+              partial.events.size());
+  EXPECT_LT(px_partial, 0.75 * px_full);
 }
 
 }  // namespace
