@@ -386,12 +386,13 @@ const char* Codec<msg::AvoidanceStatus>::schema_name() { return "swiftlet.Avoida
 const std::string& Codec<msg::AvoidanceStatus>::json_schema() {
   static const std::string s =
       schema("AvoidanceStatus", {{"header", kHeader}, {"active", kBool}, {"tracks", kInteger}, {"min_eta_m", kNumber},
-                                 {"max_force_mps", kNumber}, {"v_cmd_W", kVec3}});
+                                 {"max_force_mps", kNumber}, {"v_cmd_W", kVec3}, {"perception_latency_ns", kInteger}});
   return s;
 }
 json Codec<msg::AvoidanceStatus>::encode(const msg::AvoidanceStatus& m) {
   return {{"header", header(m.header)}, {"active", m.active},        {"tracks", m.tracks},
-          {"min_eta_m", m.min_eta_m},   {"max_force_mps", m.max_force_mps}, {"v_cmd_W", vec3(m.v_cmd_W)}};
+          {"min_eta_m", m.min_eta_m},   {"max_force_mps", m.max_force_mps}, {"v_cmd_W", vec3(m.v_cmd_W)},
+          {"perception_latency_ns", m.perception_latency_ns}};
 }
 bool Codec<msg::AvoidanceStatus>::decode(const json& j, msg::AvoidanceStatus& m, std::string& error) {
   Fields f(j, error);
@@ -401,6 +402,7 @@ bool Codec<msg::AvoidanceStatus>::decode(const json& j, msg::AvoidanceStatus& m,
   f.num("min_eta_m", m.min_eta_m);
   f.num("max_force_mps", m.max_force_mps);
   f.vec3("v_cmd_W", m.v_cmd_W);
+  if (j.is_object() && j.contains("perception_latency_ns")) f.num("perception_latency_ns", m.perception_latency_ns);  // newer logs
   return f.ok();
 }
 

@@ -22,9 +22,9 @@ endif()
 # Missions plan with motion primitives and estimate targets (the landing platform's EKF).
 get_target_property(_mission_type swiftlet_mission TYPE)
 if(_mission_type STREQUAL "INTERFACE_LIBRARY")
-  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning swiftlet_estimation)
+  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning swiftlet_estimation swiftlet_analysis)
 else()
-  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation)
+  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation swiftlet_analysis)
 endif()
 # Obstacle avoidance tracks obstacles with the estimation domain's Kalman filter (D.3.1).
 get_target_property(_planning_type swiftlet_planning TYPE)

@@ -78,6 +78,7 @@ void AvoidanceTask::step(const Tick& tick) {
   status.min_eta_m = out.min_eta_m;
   status.max_force_mps = out.max_force_mps;
   status.v_cmd_W = out.v_cmd_W;
+  status.perception_latency_ns = tick.now_ns - cause.stamp_ns;
   status_out_.publish(tick.now_ns, status);
   if (!fly) return;
   // Velocity control (D.26): the set-point is where the vehicle is, moving at v_cmd.

@@ -109,7 +109,9 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (b.obstacle_observer != nullptr) det_out.push_back(b.obstacle_observer);
     event_task_ = std::make_unique<EventDetectorTask>(cfg.event_detector, cfg.stereo_match, event_cameras_,
                                                       EventDetectorTask::Inputs{b.event_packets, *imu_events},
-                                                      std::move(det_out));
+                                                      std::move(det_out),
+                                                      EventDetectorTask::OutputDelay{s_to_ns(cfg.perception.added_latency_s),
+                                                                                     s_to_ns(cfg.perception.added_latency_from_s)});
   }
   if (avoid) {
     std::vector<Channel<msg::AvoidanceStatus>*> status_out{status_avoid};

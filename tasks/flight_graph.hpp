@@ -79,6 +79,7 @@ class FlightGraph {
   const EkfTask& ekf_task() const { return *ekf_task_; }
   const EventDetectorTask* event_detector() const { return event_task_.get(); }
   const AvoidanceTask* avoidance() const { return avoidance_task_.get(); }
+  const mission::Mission& mission_logic() const { return *mission_logic_; }
   // The event cameras the detector runs on (empty without one).
   const std::vector<msg::CameraDescription>& event_cameras() const { return event_cameras_; }
 

@@ -19,6 +19,9 @@ struct AvoidanceStatus {
   double min_eta_m = 1e9;     // nearest ellipsoid surface minus the vehicle radius (1e9: none)
   double max_force_mps = 0.0; // strongest repulsive term (D.19)
   Eigen::Vector3d v_cmd_W = Eigen::Vector3d::Zero();
+  // The newest detection's age on arrival (runtime clock): the obstacle pipeline's latency from
+  // its newest event to the avoidance (-1: no detection). The speed governor's input (App. C).
+  int64_t perception_latency_ns = -1;
 };
 
 }  // namespace swiftlet::msg

@@ -4,6 +4,10 @@
 // speed_mps (fly_to_goal: D.2.2's 1.5 m/s, rest to rest with smooth ramps), hover, done in the
 // air (TrackPhases). Objects are thrown at the vehicle meanwhile (the world's business).
 //
+// With governor.enabled (fly_to_goal), the cruise speed is capped live at the perception-latency
+// model's safe speed from the avoidance's measured latency (SpeedGovernor, C.9): the line is then
+// flown by integrating the capped speed rather than on the fixed rest-to-rest profile.
+//
 // The Dodge overlay: while the avoidance reports its overlay on (Inputs::avoidance, the newest
 // status), the mode is Dodge and the rate loop flies the avoidance's commands; the phase below
 // keeps its clock and its reference, which is the set-point the avoidance's attractive field pulls
@@ -11,6 +15,7 @@
 // finds the vehicle near the reference it never stopped publishing.
 #pragma once
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -18,6 +23,7 @@
 #include "core/msg/reference.hpp"
 #include "pipelines/mission/mission.hpp"
 #include "pipelines/mission/reference_building.hpp"
+#include "pipelines/mission/speed_governor.hpp"
 #include "pipelines/mission/track_phases.hpp"
 
 namespace swiftlet::mission {
@@ -38,6 +44,8 @@ struct DodgeMissionParams {
   double speed_mps = 1.5;
   double ramp_s = 0.5;
   double final_hover_s = 1.5;
+  // fly_to_goal: the latency-aware cap of the cruise speed (ours, App. C); off by default.
+  SpeedGovernorParams governor;
 
   template <class V> void visit(V& v) {
     v.flag("enabled", enabled, "run the obstacle avoidance (false: the baseline, nothing dodges)");
@@ -52,6 +60,7 @@ struct DodgeMissionParams {
     v.num("speed_mps", speed_mps, 0.1, 20.0, "scenario fly_to_goal: cruise speed, m/s");
     v.num("ramp_s", ramp_s, 0.05, 10.0, "scenario fly_to_goal: speed ramp at each end, s");
     v.num("final_hover_s", final_hover_s, 0.0, 3600.0, "hover at the end before done, s");
+    v.section("governor", governor);
   }
   template <class R> void valid(R& report) const {
     if (scenario == Scenario::FlyToGoal && goal_offset_m.norm() < speed_mps * ramp_s) {
@@ -67,9 +76,17 @@ class DodgeMission final : public Mission {
   msg::MissionMode mode() const { return dodging_ ? msg::MissionMode::Dodge : phases_.mode(); }
   const Eigen::Vector3d& hover_point_W() const { return hover_W_; }
   const Eigen::Vector3d& goal_W() const { return goal_W_; }
+  const SpeedGovernor* speed_governor() const override { return params_.governor.enabled ? &governor_ : nullptr; }
+  double lowest_speed_cap_mps() const override { return lowest_cap_mps_; }
+  // fly_to_goal with the governor: the speed commanded along the line now.
+  double cruise_speed_mps() const { return cruise_v_; }
 
  private:
   Eigen::Vector3d line_W(double tau_s) const;
+  Eigen::Vector3d along_W(double arc_m) const;
+  // The governed cruise: the arc advanced at a speed that follows min(speed_mps, cap) within
+  // the ramps' acceleration and brakes to stop at the goal; true at the goal.
+  bool cruise(double dt_s);
 
   DodgeMissionParams params_;
   TrackPhases phases_;
@@ -79,6 +96,9 @@ class DodgeMission final : public Mission {
   double yaw_ = 0.0;
   bool dodging_ = false;
   msg::ReferenceSegment ref_;
+  SpeedGovernor governor_;
+  double arc_m_ = 0.0, cruise_v_ = 0.0, lowest_cap_mps_ = std::numeric_limits<double>::infinity();
+  int64_t last_step_ns_ = 0;
 };
 
 }  // namespace swiftlet::mission

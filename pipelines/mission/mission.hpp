@@ -3,6 +3,7 @@
 // into the reference segment to follow now and the mode (DESIGN §3). One implementation per
 // mission (hover_mission, gap_mission); the task and the graph see only this interface.
 #pragma once
+#include <limits>
 #include <cstdint>
 #include <span>
 
@@ -14,6 +15,8 @@
 #include "core/msg/state_estimate.hpp"
 
 namespace swiftlet::mission {
+
+class SpeedGovernor;
 
 class Mission {
  public:
@@ -34,6 +37,10 @@ class Mission {
   };
   virtual ~Mission() = default;
   virtual Output step(const Inputs& in, int64_t t_ns) = 0;
+  // The latency-aware speed cap, for missions that fly one (nullptr: none), and the lowest cap
+  // it set so far (+inf: none).
+  virtual const SpeedGovernor* speed_governor() const { return nullptr; }
+  virtual double lowest_speed_cap_mps() const { return std::numeric_limits<double>::infinity(); }
 };
 
 }  // namespace swiftlet::mission

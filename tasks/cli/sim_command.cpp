@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // `swiftlet sim MISSION`: load and validate the configuration, wire the sim graph, run it in the
 // lockstep or real-time runtime, write summary.json (+ histograms.json, params.txt, log.mcap).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "core/trace/chrome_trace_writer.hpp"
 #include "core/trace/trace_writer_task.hpp"
 #include "core/trace/tracer.hpp"
+#include "pipelines/mission/speed_governor.hpp"
 #include "tasks/cli/commands.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/sim_graph.hpp"
@@ -141,6 +143,8 @@ int run_sim(const SimArgs& args) {
                                  {"obstacles", st.obstacles},
                                  {"stereo_matches", st.stereo_matches},
                                  {"wrong_camera", st.wrong_camera},
+                                 {"delayed", st.delayed},
+                                 {"delay_dropped", st.delay_dropped},
                                  {"process_us", histogram_us(st.process_ns)}};
   }
   if (const tasks::AvoidanceTask* av = flight.avoidance()) {
@@ -150,6 +154,26 @@ int run_sim(const SimArgs& args) {
                             {"obstacles", st.obstacles},
                             {"commands", st.commands},
                             {"activations", st.activations}};
+  }
+  if (const mission::SpeedGovernor* gov = flight.mission_logic().speed_governor()) {
+    // The latency-aware cap (App. C, C.9): its inputs and where it stood at the end; JSON has no
+    // infinity, so "no cap yet" is null.
+    const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    const mission::SpeedGovernorParams& p = gov->params();
+    const mission::SpeedGovernor::State& st = gov->state();
+    summary["governor"] = {{"range_m", p.range_m},
+                           {"accel_mps2", p.accel_mps2},
+                           {"radius_m", p.radius_m},
+                           {"sensor_latency_s", p.sensor_latency_s},
+                           {"window_s", p.window_s},
+                           {"quantile", p.quantile},
+                           {"margin", p.margin},
+                           {"samples", st.samples},
+                           {"latency_q_s", st.latency_q_s},
+                           {"tau_s", st.tau_s},
+                           {"v_bar_mps", finite(st.v_bar_mps)},
+                           {"cap_mps", finite(st.cap_mps)},
+                           {"lowest_cap_mps", finite(flight.mission_logic().lowest_speed_cap_mps())}};
   }
   const nlohmann::json world = graph.world_summary();
   if (world.is_object()) {

@@ -2,8 +2,11 @@
 // Lockstep `dodge` missions through the real binary (App. D): three balls thrown at a hovering
 // vehicle, seen by the emulated event camera, detected per packet and dodged; the same throws hit
 // with the avoidance off (the baseline, so the test can fail); the stereo rig gives depth by
-// disparity; flying to a goal it dodges more than the baseline; a seed is bit-identical.
+// disparity; flying to a goal it dodges more than the baseline; the speed governor caps the
+// cruise for an injected latency; a seed is bit-identical.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "../support/run_swiftlet.hpp"
 #include "read_summary.hpp"
@@ -79,6 +82,36 @@ TEST(DodgeMission, FlyingToAGoalItDodgesMoreThanTheBaseline) {
   EXPECT_GE(off["metrics"]["hits"].get<int>(), 2);
   EXPECT_LT(on["metrics"]["hits"].get<int>(), off["metrics"]["hits"].get<int>());
   EXPECT_GT(on["avoidance"]["activations"].get<int>(), 0);
+}
+
+// The latency-aware speed governor (App. C, ours) flying to a goal with nothing thrown: it measures
+// the obstacle pipeline's latency in the flight graph (the avoidance's reports), so 300 ms added
+// to the detections from 5 s on shows up as its p99 and caps the cruise at the model's v̄ for
+// it; without the added latency the same flight's cap stays far above the cruise speed.
+TEST(DodgeMission, TheSpeedGovernorCapsTheCruiseAtTheMeasuredLatencysSafeSpeed) {
+  const std::string flight =
+      "--set dodge.scenario=fly_to_goal --set dodge.governor.enabled=true --set dodge.speed_mps=6 "
+      "--set dodge.goal_offset_m=[20,0,0] --set throw.count=0 --set duration_s=9 ";
+  const auto slow = fly("dodge_governor_slow", flight + "--set perception.added_latency_s=0.3 --set perception.added_latency_from_s=5", -1);
+  const auto fast = fly("dodge_governor_fast", flight, -1);
+  const auto& g = slow["governor"];
+  ASSERT_TRUE(g.is_object()) << slow.dump();
+  EXPECT_GT(slow["event_detector"]["delayed"].get<int>(), 1000);
+  EXPECT_EQ(slow["event_detector"]["delay_dropped"], 0);
+  EXPECT_GT(g["samples"].get<int>(), 200);  // ~1 kHz reports over the 0.5 s window
+  EXPECT_GE(g["latency_q_s"].get<double>(), 0.300);
+  EXPECT_LT(g["latency_q_s"].get<double>(), 0.305);  // plus at most a packet and a tick
+  // v̄ = s / (τ + 2√(r/ū)) (C.9) with the kit's s and ū, τ = p99 + sensor latency; cap = 0.8 v̄.
+  const double s = g["range_m"], u = g["accel_mps2"], r = g["radius_m"];
+  const double tau = g["latency_q_s"].get<double>() + g["sensor_latency_s"].get<double>();
+  EXPECT_NEAR(g["tau_s"].get<double>(), tau, 1e-12);
+  EXPECT_NEAR(g["v_bar_mps"].get<double>(), s / (tau + 2.0 * std::sqrt(r / u)), 1e-9);
+  EXPECT_NEAR(g["cap_mps"].get<double>(), 0.8 * g["v_bar_mps"].get<double>(), 1e-9);
+  EXPECT_LT(g["cap_mps"].get<double>(), 6.0);
+  const auto& h = fast["governor"];
+  EXPECT_LT(h["latency_q_s"].get<double>(), 0.005);
+  EXPECT_GT(h["lowest_cap_mps"].get<double>(), 1.5 * 6.0);
+  EXPECT_LT(g["lowest_cap_mps"].get<double>(), 6.0);
 }
 
 TEST(DodgeMission, SameSeedGivesBitIdenticalMetrics) {
