@@ -58,6 +58,10 @@ class Task {
   void trace_stage(uint16_t stage_name_id, uint64_t trace_id) {
     if (trace_.active()) trace_.stage(stage_name_id, trace_id);
   }
+  // Records one sample of a named value (a Chrome trace counter); the same cost as a stage.
+  void trace_counter(uint16_t counter_name_id, double value) {
+    if (trace_.active()) trace_.counter(counter_name_id, value);
+  }
   // Drains `in` into `out`, keeping the newest message like Channel::pop_latest; the older ones
   // were consumed without effect, so their samples' flows end here at `superseded_stage`.
   template <class Ch, class Msg>

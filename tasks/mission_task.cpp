@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "pipelines/mission/speed_governor.hpp"
+
 namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
@@ -31,6 +33,11 @@ void MissionTask::step(const Tick& tick) {
                                                     .ranges = {ranges_.data(), n_range},
                                                     .avoidance = {avoidance_.data(), n_avoid}},
                                                    tick.now_ns);
+  if (const mission::SpeedGovernor* g = mission_.speed_governor()) {
+    // The governor's input and output, as counter tracks beside the pipeline's flows.
+    trace_counter(counter_tau_, g->state().tau_s);
+    trace_counter(counter_cap_, g->state().cap_mps);
+  }
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", ns_to_s(tick.now_ns), msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;
   msg::MissionStatus status;

@@ -49,6 +49,8 @@ class MissionTask final : public Task {
   Publisher<msg::ReferenceSegment> reference_out_;
   Publisher<msg::MissionStatus> status_out_;
   SensorInputs sensors_;
+  const uint16_t counter_tau_ = trace_name("governor_tau_s");
+  const uint16_t counter_cap_ = trace_name("governor_cap_mps");
   msg::StateEstimate estimate_;
   // What arrived since the last step, handed to the mission as one Inputs value (no allocation:
   // the channels feeding them hold at most this many).

@@ -2,7 +2,10 @@
 #include "core/trace/chrome_trace_writer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -164,6 +167,20 @@ void ChromeTraceWriter::write_event(const Event& e) {
       it->second.last_ts_ns = e.ts_ns;
       write_flow(e, it->second.ended ? 'f' : 't', it->second.origin_name_id);
     }
+  } else if (e.kind == static_cast<uint8_t>(EventKind::kCounter)) {
+    const double value = std::bit_cast<double>(e.trace_id);
+    if (!std::isfinite(value)) return;  // JSON has no infinity: "no value" is a gap in the track
+    begin_record();
+    out_ += "{\"ph\":\"C\",\"name\":";
+    out_ += quoted_name(e.name_id);
+    out_ += ",\"cat\":\"counter\",\"pid\":1,\"tid\":";
+    append_int(out_, e.track_id);
+    append_ts("ts", ts);
+    out_ += ",\"args\":{\"value\":";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", value);
+    out_ += buf;
+    out_ += "}}";
   } else {
     return;
   }

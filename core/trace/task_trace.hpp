@@ -5,6 +5,7 @@
 // clock read, and the runtime closes the slice (at least ordinal + 1 ns long, so it contains them).
 #pragma once
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 
 #include "core/trace/event.hpp"
@@ -33,6 +34,11 @@ class TaskTrace {
   void stage(uint16_t name_id, uint64_t trace_id) {
     ++ordinal_;
     buffer_->push(Event{begin_ns_ + ordinal_, 0, trace_id, name_id, track_id_, static_cast<uint8_t>(EventKind::kStage)});
+  }
+  void counter(uint16_t name_id, double value) {
+    ++ordinal_;
+    buffer_->push(Event{begin_ns_ + ordinal_, 0, std::bit_cast<uint64_t>(value), name_id, track_id_,
+                        static_cast<uint8_t>(EventKind::kCounter)});
   }
   void end_slice(int64_t wall_end_ns) {
     const int64_t dur = std::max(wall_end_ns - begin_ns_, ordinal_ + 1);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "../support/run_swiftlet.hpp"
 #include "read_summary.hpp"
@@ -92,7 +93,9 @@ TEST(DodgeMission, TheSpeedGovernorCapsTheCruiseAtTheMeasuredLatencysSafeSpeed) 
   const std::string flight =
       "--set dodge.scenario=fly_to_goal --set dodge.governor.enabled=true --set dodge.speed_mps=6 "
       "--set dodge.goal_offset_m=[20,0,0] --set throw.count=0 --set duration_s=9 ";
-  const auto slow = fly("dodge_governor_slow", flight + "--set perception.added_latency_s=0.3 --set perception.added_latency_from_s=5", -1);
+  const auto slow = fly("dodge_governor_slow",
+                        flight + "--trace --set perception.added_latency_s=0.3 --set perception.added_latency_from_s=5", -1);
+  const std::filesystem::path slow_dir = made_dirs().back();
   const auto fast = fly("dodge_governor_fast", flight, -1);
   const auto& g = slow["governor"];
   ASSERT_TRUE(g.is_object()) << slow.dump();
@@ -112,6 +115,15 @@ TEST(DodgeMission, TheSpeedGovernorCapsTheCruiseAtTheMeasuredLatencysSafeSpeed) 
   EXPECT_LT(h["latency_q_s"].get<double>(), 0.005);
   EXPECT_GT(h["lowest_cap_mps"].get<double>(), 1.5 * 6.0);
   EXPECT_LT(g["lowest_cap_mps"].get<double>(), 6.0);
+  // The trace's counter track of the cap: high before the latency step, at the summary's value after.
+  const nlohmann::json trace = read_json(slow_dir / "trace.json");
+  std::vector<double> cap;
+  for (const auto& e : trace["traceEvents"]) {
+    if (e.value("ph", "") == "C" && e.value("name", "") == "governor_cap_mps") cap.push_back(e["args"]["value"]);
+  }
+  ASSERT_GT(cap.size(), 100u);
+  EXPECT_GT(cap.front(), 1.5 * 6.0);
+  EXPECT_NEAR(cap.back(), g["cap_mps"].get<double>(), 1e-6);
 }
 
 TEST(DodgeMission, SameSeedGivesBitIdenticalMetrics) {

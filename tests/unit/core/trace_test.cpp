@@ -5,6 +5,8 @@
 // valid; the real-time runtime traces too; without a tracer nothing is recorded or changed.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -233,6 +235,49 @@ TEST(Trace, LockstepThreeTasksSlicesStagesAndFlows) {
     EXPECT_EQ(chain[2].at("tid"), tid_of(p, "sink"));
     EXPECT_EQ(chain[2].at("bp"), "e");
   }
+}
+
+// A task that samples a value per run: counter events ("C") inside its slices, with the value;
+// a non-finite sample is a gap (JSON has no infinity).
+class GaugeTask final : public Task {
+ public:
+  GaugeTask() : spec_{"gauge", Periodic{kNsPerMs, 0}, 10, -1, 0} {}
+  const TaskSpec& spec() const override { return spec_; }
+  void step(const Tick& tick) override {
+    const auto k = static_cast<double>(tick.now_ns / kNsPerMs);
+    trace_counter(kGauge, k == 3.0 ? std::numeric_limits<double>::infinity() : 0.5 * k);
+  }
+
+ private:
+  const uint16_t kGauge = trace_name("gauge_value");
+  TaskSpec spec_;
+};
+
+TEST(Trace, CountersAreSampledInsideTheirSlices) {
+  GaugeTask gauge;
+  VirtualClock clock;
+  LockstepRuntime rt(clock, kNsPerMs);
+  rt.add(gauge);
+  trace::Tracer tracer;
+  rt.set_tracer(&tracer);
+  const std::string path = temp_path("counter_trace.json");
+  trace::ChromeTraceWriter writer(tracer);
+  ASSERT_TRUE(writer.open(path));
+  std::atomic<bool> stop{false};
+  rt.run_until(9 * kNsPerMs, stop);
+  ASSERT_TRUE(writer.close());
+  Parsed p = parse(load(path));
+  const auto& counters = p.by_phase["C"];
+  ASSERT_EQ(counters.size(), 9u);  // runs 0..9, without the infinite one
+  std::vector<double> values;
+  for (const json& c : counters) {
+    EXPECT_EQ(c.at("name"), "gauge_value");
+    EXPECT_EQ(c.at("cat"), "counter");
+    EXPECT_TRUE(inside_a_slice(p, c.at("tid"), c.at("ts"))) << c.dump();
+    values.push_back(c.at("args").at("value").get<double>());
+  }
+  std::sort(values.begin(), values.end());
+  EXPECT_EQ(values, (std::vector<double>{0.0, 0.5, 1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5}));
 }
 
 TEST(Trace, FullRingDropsAndJsonStaysValid) {
