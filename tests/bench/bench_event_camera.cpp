@@ -5,7 +5,10 @@
 // BM_EventCameraThrowSimSecond: the per-sim-second cost of the camera task for a ball thrown at a
 // hovering camera (4 m, 8 m/s, the lockstep loop of one second: plant steps excluded), with the
 // region-of-interest renders (/roi) and with full renders only (/full). Wall-clock time.
+// BM_EventCameraTurnSimSecond: the same for a turning camera (below).
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 #include "core/msg/event_camera_rig.hpp"
 #include "sim/event_camera.hpp"
@@ -113,6 +116,53 @@ void BM_EventCameraThrowSimSecondFull(benchmark::State& state) { BM_EventCameraT
 BENCHMARK(BM_EventCameraThrowSimSecondRoi)->Name("BM_EventCameraThrowSimSecond/roi")->UseRealTime()->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EventCameraThrowSimSecondFull)->Name("BM_EventCameraThrowSimSecond/full")->UseRealTime()->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+// BM_EventCameraTurnSimSecond: one simulated second of the camera task on a camera turning
+// (0.4 rad/s) and rocking over the dodge world's ground under a uniform sky, nothing thrown:
+// /partial renders only where the static world can change (the default), /full renders the whole
+// frame whenever the static world is rendered (static_max_motion_px = roi_max_motion_px). The
+// events are the same (tests/unit/sim/event_camera_test.cpp); the ratio is the saving.
+void BM_EventCameraTurnSimSecond(benchmark::State& state, bool partial) {
+  sim::Scene scene;
+  sim::add_ground(scene, sim::GroundParams{});
+  uint64_t events = 0, pixels = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Channel<msg::StateEstimate> truth("truth", 16);
+    Channel<msg::EventPacket> out("events", 64);
+    Channel<msg::EventPacket>* outs[1] = {&out};
+    sim::EventCameraSimParams ep;
+    if (!partial) ep.static_max_motion_px = ep.roi_max_motion_px;
+    const msg::CameraDescription cams[1] = {msg::EventCameraRig{}.mono};
+    sim::SimEventCameraTask task(scene, nullptr, cams, ep, 5, truth, outs);
+    msg::StateEstimate s;
+    s.valid = true;
+    msg::EventPacket packet;
+    state.ResumeTiming();
+    for (int64_t k = 1; k <= 1000; ++k) {
+      const int64_t now = k * kNsPerMs;
+      const double t = ns_to_s(now);
+      s.header.stamp_ns = now;
+      s.p_WB = Eigen::Vector3d(0.02 * t, 0.0, 1.5);
+      s.q_WB = Eigen::AngleAxisd(0.4 * t, Eigen::Vector3d::UnitZ()) *
+               Eigen::AngleAxisd(0.03 * std::sin(20.0 * t), Eigen::Vector3d::UnitY()) *
+               Eigen::AngleAxisd(0.05 * std::sin(13.0 * t), Eigen::Vector3d::UnitX());
+      truth.push(s);
+      task.step(Tick{now, kNsPerMs, static_cast<uint64_t>(k - 1)});
+      while (out.pop(packet)) events += packet.count;
+    }
+    const auto& st = task.stats(0);
+    pixels += st.roi_pixels + st.renders_full * 320u * 240u;
+  }
+  state.counters["events_per_sim_s"] = benchmark::Counter(static_cast<double>(events) / state.iterations());
+  state.counters["px_per_sim_s"] = benchmark::Counter(static_cast<double>(pixels) / state.iterations());
+}
+void BM_EventCameraTurnSimSecondPartial(benchmark::State& state) { BM_EventCameraTurnSimSecond(state, true); }
+void BM_EventCameraTurnSimSecondFull(benchmark::State& state) { BM_EventCameraTurnSimSecond(state, false); }
+BENCHMARK(BM_EventCameraTurnSimSecondPartial)->Name("BM_EventCameraTurnSimSecond/partial")->UseRealTime()->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EventCameraTurnSimSecondFull)->Name("BM_EventCameraTurnSimSecond/full")->UseRealTime()->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
