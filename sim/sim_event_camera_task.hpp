@@ -56,7 +56,8 @@ struct EventCameraSimParams {
   double roi_min_depth_m = 1.0;
   double static_max_motion_px = 8.0;
   double static_tolerance = 0.0;
-  int threads = 1;  // rendering threads per camera (ROI renders are small: one is usually best)
+  int threads = 2;  // rendering threads per camera: the partial renders of a moving camera are large (dodge
+                    // 10 m/s, 3 seeds: real-time factor x1.4-1.5 alone, -9 % wall time for two runs at once)
 
   template <class V> void visit(V& v) {
     v.flag("stereo", stereo, "two event cameras in the vehicle's vertical stereo pair (else the mono camera)");
