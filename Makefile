@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge clean
+.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all clean
 
 all: build
 
@@ -80,3 +80,16 @@ campaign-dodge: build
 	python3 tools/campaign.py dodge --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-dodge-off \
 	  --vary "dodge.enabled=false,throw.speed_mps=7" --vary "dodge.enabled=false,dodge.scenario=fly_to_goal,throw.speed_mps=7" \
 	  --metrics $(DODGE_METRICS) --min-success 0.0
+
+# Issue 10's closed-loop validation of App. C: a static pillar, a range oracle, an added latency and
+# the bang-bang side-step; for each (s m, tau s, u m/s^2) the speed swept over 0.7-1.3 v_bar, 3 seeds;
+# fails if a measured boundary is more than 10 % from the model's v_bar (C.9). u = 5 is outside it
+# (the attitude loop overshoots a 27 deg tilt limit: the vehicle is more agile than u), so it is
+# reported by `make campaign-latency-all`, not gated. Debian's python3: its python3-matplotlib draws the plot.
+LATENCY_COMBOS := 4,0.2,10 6,0.3,10 3,0.1,10 8,0.3,10 5,0.15,7.5 6,0.2,12.5 8,0.4,15
+campaign-latency: build
+	/usr/bin/python3 tools/latency/validate_latency.py --seeds 3 --binary $(BUILD)/bin/swiftlet --out out/campaign-latency \
+	  $(foreach c,$(LATENCY_COMBOS),--combo $(c)) --plot docs/figures/latency_validation.png
+campaign-latency-all: build
+	/usr/bin/python3 tools/latency/validate_latency.py --seeds 3 --binary $(BUILD)/bin/swiftlet --out out/campaign-latency-all \
+	  $(foreach c,$(LATENCY_COMBOS) 4,0.1,5,--combo $(c)) --plot out/campaign-latency-all/latency_validation.png

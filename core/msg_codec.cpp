@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -121,6 +124,7 @@ const char* kHeader =
 const char* kNumber = R"({"type":"number"})";
 const char* kInteger = R"({"type":"integer"})";
 const char* kBool = R"({"type":"boolean"})";
+const char* kNumberOrNull = R"({"type":["number","null"]})";
 const char* kList4 = R"({"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4})";
 
 std::string schema(const char* title, std::initializer_list<std::pair<const char*, const char*>> props) {
@@ -403,6 +407,37 @@ bool Codec<msg::AvoidanceStatus>::decode(const json& j, msg::AvoidanceStatus& m,
   f.num("max_force_mps", m.max_force_mps);
   f.vec3("v_cmd_W", m.v_cmd_W);
   if (j.is_object() && j.contains("perception_latency_ns")) f.num("perception_latency_ns", m.perception_latency_ns);  // newer logs
+  return f.ok();
+}
+
+// ---- SpeedGovernorStatus ---------------------------------------------------------------------
+const char* Codec<msg::SpeedGovernorStatus>::schema_name() { return "swiftlet.SpeedGovernorStatus"; }
+const std::string& Codec<msg::SpeedGovernorStatus>::json_schema() {
+  static const std::string s = schema("SpeedGovernorStatus",
+                                      {{"header", kHeader}, {"samples", kInteger}, {"latency_q_s", kNumber},
+                                       {"tau_s", kNumber}, {"v_bar_mps", kNumberOrNull}, {"cap_mps", kNumberOrNull}});
+  return s;
+}
+namespace {
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+}  // namespace
+json Codec<msg::SpeedGovernorStatus>::encode(const msg::SpeedGovernorStatus& m) {
+  return {{"header", header(m.header)}, {"samples", m.samples}, {"latency_q_s", m.latency_q_s}, {"tau_s", m.tau_s},
+          {"v_bar_mps", finite_or_null(m.v_bar_mps)}, {"cap_mps", finite_or_null(m.cap_mps)}};
+}
+bool Codec<msg::SpeedGovernorStatus>::decode(const json& j, msg::SpeedGovernorStatus& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.num("samples", m.samples);
+  f.num("latency_q_s", m.latency_q_s);
+  f.num("tau_s", m.tau_s);
+  for (auto [key, out] : {std::pair{"v_bar_mps", &m.v_bar_mps}, std::pair{"cap_mps", &m.cap_mps}}) {
+    if (j.is_object() && j.contains(key) && j[key].is_null()) {
+      *out = std::numeric_limits<double>::infinity();
+    } else {
+      f.num(key, *out);
+    }
+  }
   return f.ok();
 }
 

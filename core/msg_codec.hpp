@@ -18,6 +18,7 @@
 #include "core/msg/pose_measurement.hpp"
 #include "core/msg/range_sample.hpp"
 #include "core/msg/reference.hpp"
+#include "core/msg/speed_governor_status.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/msg/target_detection.hpp"
 
@@ -48,6 +49,7 @@ SWIFTLET_DECLARE_CODEC(msg::MissionStatus)
 SWIFTLET_DECLARE_CODEC(msg::TargetDetection)
 SWIFTLET_DECLARE_CODEC(msg::RangeSample)
 SWIFTLET_DECLARE_CODEC(msg::AvoidanceStatus)
+SWIFTLET_DECLARE_CODEC(msg::SpeedGovernorStatus)
 #undef SWIFTLET_DECLARE_CODEC
 
 // Camera frames as foxglove.RawImage (mono8; `data` base64 as Foxglove's JSON encoding of bytes)

@@ -19,6 +19,7 @@
 #include "sim/pose_sensor.hpp"
 #include "sim/quadrotor_plant.hpp"
 #include "sim/rangefinder.hpp"
+#include "sim/pillar.hpp"
 #include "sim/sim_event_camera_task.hpp"
 #include "sim/thrown_objects.hpp"
 #include "sim/render/camera_renderer.hpp"
@@ -65,6 +66,7 @@ struct SimConfig {
   FaultParams fault;
   EventCameraSimParams event_camera;  // App. D's event cameras (worlds that read "event_camera")
   ThrowParams throws;                 // objects thrown at the vehicle (worlds that read "throw")
+  PillarParams pillar;                // a static obstacle and its range oracle (worlds that read "pillar")
   std::span<const char* const> world_sections;  // the sim kit's (SimKit::sections)
 
   const std::string& mission() const { return flight.mission; }
@@ -85,6 +87,7 @@ struct SimConfig {
     if (reads("fault")) v.section("fault", fault);
     if (reads("event_camera")) v.section("event_camera", event_camera);
     if (reads("throw")) v.section("throw", throws);
+    if (reads("pillar")) v.section("pillar", pillar);
   }
   void valid(const ParamReport& report) const { flight.valid(report); }
   bool reads(const char* section) const {

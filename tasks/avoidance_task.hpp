@@ -8,11 +8,18 @@
 // which the rate loop prefers while they are fresh; the 100 Hz controller flies the mission
 // otherwise. Every update also publishes an AvoidanceStatus (the mission shows the overlay as its
 // Dodge mode). events→command latency: from the packet's last event (the detection's flow) to the
-// command. Nothing allocates in step().
+// command.
+//
+// avoidance.method = evade flies the side-step's reference (p, v, a) with the same controller
+// instead of a velocity. An injected latency (`perception.added_latency_s`, from
+// added_latency_from_s on) holds every detection that long after its stamp before it is used,
+// whatever produced it (a DelayLine; overflow drops the oldest, counted). Nothing allocates in
+// step().
 #pragma once
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/delay_line.hpp"
 #include "core/histogram.hpp"
 #include "core/msg/avoidance_status.hpp"
 #include "core/msg/camera.hpp"
@@ -29,6 +36,12 @@
 #include "pipelines/planning/obstacle_avoidance.hpp"
 
 namespace swiftlet::tasks {
+
+// The injected latency: from from_ns on, detections are used added_ns after their stamp.
+struct DetectionDelay {
+  int64_t added_ns = 0;
+  int64_t from_ns = 0;
+};
 
 class AvoidanceTask final : public Task {
  public:
@@ -47,10 +60,16 @@ class AvoidanceTask final : public Task {
     uint64_t obstacles = 0;    // located obstacles handed to the tracker
     uint64_t commands = 0;     // rate commands published (overlay on)
     uint64_t activations = 0;  // times the overlay switched on
+    uint64_t evasions = 0;     // evade: side-steps started
+    uint64_t delayed = 0;        // detections held for the injected latency
+    uint64_t delay_dropped = 0;  // the delay line was full: its oldest detection was lost
   };
+  using Delay = DetectionDelay;
+  static constexpr size_t kMaxHeld = 1024;  // 0.5 s of detections at 2 kHz
   // cameras[i]: the event camera whose detections carry camera id i (for its mounting T_BC).
   AvoidanceTask(const planning::ObstacleAvoidanceParams& params, const control::PositionControllerParams& controller,
-                std::span<const msg::CameraDescription> cameras, Inputs in, Outputs out, Histogram& events_to_command_ns);
+                std::span<const msg::CameraDescription> cameras, Inputs in, Outputs out, Histogram& events_to_command_ns,
+                Delay delay = {});
   const TaskSpec& spec() const override { return spec_; }
   bool has_input() const override { return !in_.detections.empty(); }
   void step(const Tick& tick) override;
@@ -58,6 +77,14 @@ class AvoidanceTask final : public Task {
   const Stats& stats() const { return stats_; }
 
  private:
+  // One detection's obstacles located in W (D.11) with the estimate at its stamp.
+  struct Located {
+    msg::Header header;
+    size_t count = 0;
+    std::array<planning::ObstacleInW, msg::ObstacleDetection::kMaxObstacles> obstacles{};
+  };
+  bool locate(const msg::ObstacleDetection& d, Located& out);
+
   TaskSpec spec_{.name = "avoidance", .trigger = OnData{}, .priority = 84};
   planning::ObstacleAvoidance avoidance_;
   control::PositionControllerParams controller_;
@@ -71,6 +98,9 @@ class AvoidanceTask final : public Task {
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
   msg::ObstacleDetection detection_;
+  Delay delay_;
+  Located located_;
+  DelayLine<Located> held_;
   bool was_active_ = false;
   const uint16_t stage_avoidance_ = trace_name("avoidance");
   Stats stats_;

@@ -12,9 +12,8 @@ namespace swiftlet::tasks {
 EventDetectorTask::EventDetectorTask(const perception::EventDetectorParams& params,
                                      const perception::StereoMatchParams& stereo,
                                      std::span<const msg::CameraDescription> cameras, Inputs in,
-                                     std::vector<Channel<msg::ObstacleDetection>*> out, OutputDelay delay)
-    : params_(params), stereo_(stereo), in_(in), out_(std::move(out)), delay_(delay) {
-  if (delay_.added_ns > 0) held_.resize(kMaxHeld);
+                                     std::vector<Channel<msg::ObstacleDetection>*> out)
+    : params_(params), stereo_(stereo), in_(in), out_(std::move(out)) {
   if (cameras.empty() || cameras.size() > kMaxCameras) throw std::runtime_error("event_detector: 1 or 2 cameras");
   n_cameras_ = static_cast<int>(cameras.size());
   for (int i = 0; i < n_cameras_; ++i) {
@@ -77,34 +76,8 @@ void EventDetectorTask::step(const Tick& tick) {
       trace_stage(stage_detection_, d.header.trace_id);
       ++stats_.detections;
       stats_.obstacles += d.count;
-      publish(tick.now_ns, d);
+      out_.publish(tick.now_ns, d);
     }
-  }
-  release(tick.now_ns);
-}
-
-void EventDetectorTask::publish(int64_t now_ns, msg::ObstacleDetection& d) {
-  if (delay_.added_ns <= 0 || now_ns < delay_.from_ns) {
-    out_.publish(now_ns, d);
-    return;
-  }
-  if (held_size_ == held_.size()) {
-    held_head_ = (held_head_ + 1) % held_.size();
-    --held_size_;
-    ++stats_.delay_dropped;
-  }
-  held_[(held_head_ + held_size_) % held_.size()] = d;
-  ++held_size_;
-  ++stats_.delayed;
-}
-
-// Detections made at or before now - added go out, in order (their stamps are untouched: the
-// avoidance measures the whole latency).
-void EventDetectorTask::release(int64_t now_ns) {
-  while (held_size_ > 0 && held_[held_head_].header.stamp_ns + delay_.added_ns <= now_ns) {
-    out_.publish(now_ns, held_[held_head_]);
-    held_head_ = (held_head_ + 1) % held_.size();
-    --held_size_;
   }
 }
 

@@ -33,13 +33,6 @@ namespace swiftlet::tasks {
 
 inline constexpr uint64_t kEventTraceBase = uint64_t{1} << 40;
 
-// An injected latency (PerceptionParams::added_latency_s): from from_ns on, each detection is
-// published added_ns after it was made (held in a fixed ring; overflow drops the oldest, counted).
-struct EventDetectionDelay {
-  int64_t added_ns = 0;
-  int64_t from_ns = 0;
-};
-
 class EventDetectorTask final : public Task {
  public:
   static constexpr int kMaxCameras = 2;
@@ -54,17 +47,12 @@ class EventDetectorTask final : public Task {
     uint64_t obstacles = 0;        // obstacles in them
     uint64_t stereo_matches = 0;
     uint64_t wrong_camera = 0;     // packets whose camera id did not match their channel (dropped)
-    uint64_t delayed = 0;          // held for the injected latency
-    uint64_t delay_dropped = 0;    // the delay ring was full: the oldest held detection was lost
     Histogram process_ns;          // add_events + detect per packet
   };
-  using OutputDelay = EventDetectionDelay;
-  static constexpr size_t kMaxHeld = 1024;  // 0.5 s of detections at 2 kHz
-
   // cameras[i] describes the camera whose packets arrive on in.packets[i].
   EventDetectorTask(const perception::EventDetectorParams& params, const perception::StereoMatchParams& stereo,
                     std::span<const msg::CameraDescription> cameras, Inputs in,
-                    std::vector<Channel<msg::ObstacleDetection>*> out, OutputDelay delay = {});
+                    std::vector<Channel<msg::ObstacleDetection>*> out);
   const TaskSpec& spec() const override { return spec_; }
   bool has_input() const override;
   void step(const Tick& tick) override;
@@ -80,11 +68,6 @@ class EventDetectorTask final : public Task {
   Inputs in_;
   std::array<std::unique_ptr<perception::AsyncEventDetector>, kMaxCameras> detectors_;
   Publisher<msg::ObstacleDetection> out_;
-  void publish(int64_t now_ns, msg::ObstacleDetection& d);
-  void release(int64_t now_ns);
-  OutputDelay delay_;
-  std::vector<msg::ObstacleDetection> held_;  // ring, oldest at held_head_
-  size_t held_head_ = 0, held_size_ = 0;
   msg::EventPacket packet_;
   std::array<msg::ObstacleDetection, kMaxCameras> detection_{};
   bool have_bottom_ = false;

@@ -28,6 +28,13 @@ void FlightConfig::valid(const ParamReport& report) const {
     report("perception.mode", "'camera' is the gap mission's (gap detection from the fisheye); mission '" + mission +
                                   "' takes 'oracle'");
   }
+  // A detection reaches the tracker added_latency_s after its stamp; a track is dropped max_age_s
+  // after its last stamp: every track would be gone before it was used.
+  if (perception.added_latency_s > 0.0 && perception.added_latency_s >= avoidance.tracker.max_age_s) {
+    report("perception.added_latency_s", "must be below avoidance.tracker.max_age_s (" +
+                                             std::to_string(avoidance.tracker.max_age_s) +
+                                             " s): every obstacle track would expire before the avoidance used it");
+  }
 }
 
 control::PositionControllerParams FlightConfig::position_controller_for_vehicle() const {

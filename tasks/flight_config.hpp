@@ -38,15 +38,15 @@ struct PerceptionParams {
   enum class Mode { Oracle, Camera };
   Mode mode = Mode::Oracle;
   double camera_rate_hz = 30.0;  // forward camera in camera mode (A.3.1: the detector runs > 30 Hz)
-  // Injected latency of the obstacle pipeline (the event detector's detections reach the
-  // avoidance this much later), from added_latency_from_s on: App. C's tau made a knob.
+  // Injected latency of the obstacle pipeline (the avoidance uses each obstacle detection this much
+  // after its stamp), from added_latency_from_s on: App. C's tau made a knob.
   double added_latency_s = 0.0;
   double added_latency_from_s = 0.0;
   template <class V> void visit(V& v) {
     v.choice("mode", mode, {{"oracle", Mode::Oracle}, {"camera", Mode::Camera}}, "oracle | camera");
     v.num("camera_rate_hz", camera_rate_hz, 1.0, 200.0, "forward camera frame rate in camera mode, Hz");
     v.num("added_latency_s", added_latency_s, 0.0, 0.5,
-          "latency added to the obstacle detections (event detector -> avoidance), s");
+          "latency added to the obstacle detections before the avoidance uses them, s");
     v.num("added_latency_from_s", added_latency_from_s, 0.0, 3600.0, "mission time the added latency starts at, s");
   }
 };

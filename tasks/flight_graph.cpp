@@ -37,10 +37,18 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     event_cameras_ = b.event_packets[1] != nullptr ? std::vector<msg::CameraDescription>{rig.stereo_top, rig.stereo_bottom()}
                                                    : std::vector<msg::CameraDescription>{rig.mono};
   }
-  const bool avoid = needs.event_detector && needs.avoidance;
+  // … or the detections come from outside the graph, in the mono event camera's frame.
+  if (needs.external_obstacles) {
+    if (needs.event_detector) throw std::runtime_error(cfg.mission + ": obstacle detections from the event detector or external ones, not both");
+    if (b.obstacle_detections == nullptr) throw std::runtime_error(cfg.mission + ": needs external obstacle detections");
+    event_cameras_ = {cfg.vehicle.event_camera.mono};
+  }
+  const bool avoid = (needs.event_detector || needs.external_obstacles) && needs.avoidance;
   Channel<msg::ImuSample>* imu_events = needs.event_detector ? &channels_.make<msg::ImuSample>("imu->event_detector", 64) : nullptr;
   Channel<msg::ObstacleDetection>* det_avoid =
-      avoid ? &channels_.make<msg::ObstacleDetection>("event_detector->avoidance", 16) : nullptr;
+      !avoid ? nullptr
+      : needs.external_obstacles ? b.obstacle_detections
+                                 : &channels_.make<msg::ObstacleDetection>("event_detector->avoidance", 16);
   Channel<msg::StateEstimate>* est_avoid = avoid ? &channels_.make<msg::StateEstimate>("ekf->avoidance", 32) : nullptr;
   Channel<msg::ReferenceSegment>* ref_avoid = avoid ? &channels_.make<msg::ReferenceSegment>("mission->avoidance", 8) : nullptr;
   Channel<msg::RateThrustCommand>* cmd_avoid =
@@ -109,16 +117,15 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (b.obstacle_observer != nullptr) det_out.push_back(b.obstacle_observer);
     event_task_ = std::make_unique<EventDetectorTask>(cfg.event_detector, cfg.stereo_match, event_cameras_,
                                                       EventDetectorTask::Inputs{b.event_packets, *imu_events},
-                                                      std::move(det_out),
-                                                      EventDetectorTask::OutputDelay{s_to_ns(cfg.perception.added_latency_s),
-                                                                                     s_to_ns(cfg.perception.added_latency_from_s)});
+                                                      std::move(det_out));
   }
   if (avoid) {
     std::vector<Channel<msg::AvoidanceStatus>*> status_out{status_avoid};
     if (b.avoidance_observer != nullptr) status_out.push_back(b.avoidance_observer);
     avoidance_task_ = std::make_unique<AvoidanceTask>(
         cfg.avoidance, position, event_cameras_, AvoidanceTask::Inputs{*det_avoid, *est_avoid, *ref_avoid},
-        AvoidanceTask::Outputs{*cmd_avoid, std::move(status_out)}, events_to_command_ns);
+        AvoidanceTask::Outputs{*cmd_avoid, std::move(status_out)}, events_to_command_ns,
+        AvoidanceTask::Delay{s_to_ns(cfg.perception.added_latency_s), s_to_ns(cfg.perception.added_latency_from_s)});
   }
 
   if (recorder != nullptr) {
@@ -148,6 +155,9 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
                             "/reference", 16, "/reference_pose", codec::PoseInFrameCodec::schema_name(),
                             codec::PoseInFrameCodec::json_schema(), &codec::PoseInFrameCodec::encode_reference),
                         &recorder->add_topic<msg::MissionStatus>("/mission_status", 16));
+    if (mission_logic_->speed_governor() != nullptr) {
+      mission_->record_governor_to(&recorder->add_topic<msg::SpeedGovernorStatus>("/speed_governor", 16));
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 //                                              ekf ─estimate→ mission ─reference→ controller
 //   frames → tag_detector ─pad→ mission (landing);  frames → gap_detector ─pose→ ekf (gap, camera mode)
 //   event packets → event_detector ─obstacles→ avoidance ─rate/thrust→ rate_loop (dodge: the overlay)
+//                (or external obstacles ────────→ avoidance)
 //                                              avoidance ─status→ mission
 //
 // Which optional parts exist is the mission kit's answer (MissionKit::needs), never its name.
@@ -59,6 +60,10 @@ class FlightGraph {
     std::array<Channel<msg::EventPacket>*, EventDetectorTask::kMaxCameras> event_packets{};
     Channel<msg::ObstacleDetection>* obstacle_observer = nullptr;
     Channel<msg::AvoidanceStatus>* avoidance_observer = nullptr;
+    // Dodge with external detections (`dodge.detector: external`): obstacle detections made
+    // outside the graph, in the mono event camera's frame C — the simulator's range-limited
+    // oracle, or onboard another detector's — read by the avoidance alone.
+    Channel<msg::ObstacleDetection>* obstacle_detections = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const FlightConfig& cfg, Bindings bindings, Recorder* recorder);

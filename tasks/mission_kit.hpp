@@ -23,7 +23,8 @@ struct MissionNeeds {
   bool rangefinder = false;   // range samples → mission
   bool gap_detector = false;  // forward-camera frames → gap detector → EKF (A.3.1)
   bool event_detector = false;  // event packets → asynchronous event detector (D.3.1)
-  bool avoidance = false;       // its detections → obstacle avoidance → rate loop (D.3.2, the Dodge overlay)
+  bool external_obstacles = false;  // obstacle detections bound from outside (Bindings::obstacle_detections)
+  bool avoidance = false;       // the detections → obstacle avoidance → rate loop (D.3.2, the Dodge overlay)
 };
 
 struct MissionKit {

@@ -35,8 +35,17 @@ void MissionTask::step(const Tick& tick) {
                                                    tick.now_ns);
   if (const mission::SpeedGovernor* g = mission_.speed_governor()) {
     // The governor's input and output, as counter tracks beside the pipeline's flows.
-    trace_counter(counter_tau_, g->state().tau_s);
-    trace_counter(counter_cap_, g->state().cap_mps);
+    const mission::SpeedGovernor::State& st = g->state();
+    trace_counter(counter_tau_, st.tau_s);
+    trace_counter(counter_cap_, st.cap_mps);
+    msg::SpeedGovernorStatus gs;
+    gs.header.stamp_ns = tick.now_ns;
+    gs.samples = st.samples;
+    gs.latency_q_s = st.latency_q_s;
+    gs.tau_s = st.tau_s;
+    gs.v_bar_mps = st.v_bar_mps;
+    gs.cap_mps = st.cap_mps;
+    governor_out_.publish(tick.now_ns, gs);
   }
   if (o.mode_changed) spdlog::info("t={:.3f} s mission mode -> {}", ns_to_s(tick.now_ns), msg::to_string(o.mode));
   msg::ReferenceSegment ref = o.reference;

@@ -11,6 +11,7 @@
 #include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/mission_status.hpp"
+#include "core/msg/speed_governor_status.hpp"
 #include "core/msg/range_sample.hpp"
 #include "core/msg/reference.hpp"
 #include "core/msg/target_detection.hpp"
@@ -41,6 +42,8 @@ class MissionTask final : public Task {
     reference_out_.record_to(reference);
     status_out_.record_to(status);
   }
+  // The speed governor's state each step (missions that have one).
+  void record_governor_to(Recorder::Topic<msg::SpeedGovernorStatus>* governor) { governor_out_.record_to(governor); }
 
  private:
   TaskSpec spec_{.name = "mission", .trigger = Periodic{20 * kNsPerMs, 0}, .priority = 50};
@@ -48,6 +51,7 @@ class MissionTask final : public Task {
   Channel<msg::StateEstimate>& estimate_in_;
   Publisher<msg::ReferenceSegment> reference_out_;
   Publisher<msg::MissionStatus> status_out_;
+  Publisher<msg::SpeedGovernorStatus> governor_out_;  // recorded only
   SensorInputs sensors_;
   const uint16_t counter_tau_ = trace_name("governor_tau_s");
   const uint16_t counter_cap_ = trace_name("governor_cap_mps");

@@ -16,8 +16,11 @@ import subprocess
 import sys
 
 
-def run_one(binary, mission, seed, sets, out):
+def run_one(binary, mission, seed, sets, out, config=None):
+    """One `swiftlet sim` run; its summary.json (exit 2 or no summary ends the campaign)."""
     cmd = [binary, "sim", mission, "--seed", str(seed), "--out", out, "--log-level", "warn"]
+    if config:
+        cmd += ["--config", config]
     for s in sets:
         cmd += ["--set", s]
     proc = subprocess.run(cmd, capture_output=True, text=True)

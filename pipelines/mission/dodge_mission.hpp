@@ -30,9 +30,14 @@ namespace swiftlet::mission {
 
 struct DodgeMissionParams {
   enum class Scenario { Hover, FlyToGoal };
+  // Where the obstacles come from: the event camera's asynchronous detector (App. D), or detections
+  // bound from outside the flight graph (the simulator's range-limited oracle of a static obstacle,
+  // `pillar.*`: App. C's closed-loop validation; onboard, another detector's).
+  enum class Detector { Events, External };
   // Off: the flight graph builds no avoidance (the baseline the dodge test compares with: the
   // same throws, nothing dodges). The detector still runs and is scored.
   bool enabled = true;
+  Detector detector = Detector::Events;
   Scenario scenario = Scenario::Hover;
   double idle_s = 1.0;
   double takeoff_height_m = 1.5;
@@ -49,6 +54,8 @@ struct DodgeMissionParams {
 
   template <class V> void visit(V& v) {
     v.flag("enabled", enabled, "run the obstacle avoidance (false: the baseline, nothing dodges)");
+    v.choice("detector", detector, {{"events", Detector::Events}, {"external", Detector::External}},
+             "events: the event camera's detector | external: detections bound from outside the flight graph");
     v.choice("scenario", scenario, {{"hover", Scenario::Hover}, {"fly_to_goal", Scenario::FlyToGoal}},
              "hover | fly_to_goal");
     v.num("idle_s", idle_s, 0.0, 60.0, "time on the ground before take-off, s");

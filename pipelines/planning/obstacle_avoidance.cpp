@@ -2,17 +2,32 @@
 #include "pipelines/planning/obstacle_avoidance.hpp"
 
 #include <algorithm>
+#include <cmath>
 
+#include "core/msg/gravity.hpp"
 #include "core/msg/time.hpp"
 
 namespace swiftlet::planning {
 
+namespace {
+
+// evade's ū where left 0: what the avoidance's tilt limit allows, g tan(max_tilt); its switch lead
+// where < 0: half the roll reversal at the rate limit, atan(ū/g) / max_rate.
+ObstacleAvoidanceParams completed(ObstacleAvoidanceParams p) {
+  if (p.evade.accel_mps2 <= 0.0) p.evade.accel_mps2 = kGravity_mps2 * std::tan(p.max_tilt_rad);
+  if (p.evade.switch_lead_s < 0.0) p.evade.switch_lead_s = std::atan(p.evade.accel_mps2 / kGravity_mps2) / p.max_rate_radps;
+  return p;
+}
+
+}  // namespace
+
 ObstacleAvoidance::ObstacleAvoidance(const ObstacleAvoidanceParams& params)
-    : params_(params), tracker_(params.tracker), field_(params.field) {}
+    : params_(completed(params)), tracker_(params_.tracker), field_(params_.field), evasion_(params_.evade) {}
 
 void ObstacleAvoidance::reset() {
   tracker_.reset();
   field_.reset();
+  evasion_.reset();
   shapes_ = {};
   last_force_ns_ = -1;
   last_step_ns_ = -1;
@@ -70,13 +85,26 @@ AvoidanceOutput ObstacleAvoidance::step(const AvoidanceInput& in) {
   }
   const double dt_s = last_step_ns_ >= 0 ? ns_to_s(in.t_ns - last_step_ns_) : 0.0;
   last_step_ns_ = in.t_ns;
+  out.tracks = n;
+  if (params_.method == ObstacleAvoidanceParams::Method::Evade) {
+    const EvasionOutput ev = evasion_.step({.t_ns = in.t_ns,
+                                            .p_WB = in.p_WB,
+                                            .v_WB = in.v_WB,
+                                            .heading_W = in.heading_W,
+                                            .obstacles = {obstacles_.data(), static_cast<size_t>(n)}});
+    out.active = out.has_reference = ev.active;
+    out.reference = ev.reference;
+    out.v_cmd_W = ev.active ? ev.reference.v_W : in.v_ref_W;
+    out.min_eta_m = ev.clearance_m;
+    out.evasion_started = ev.started;
+    return out;
+  }
   out.field = field_.step({.p_WB = in.p_WB,
                            .v_WB = in.v_WB,
                            .heading_W = in.heading_W,
                            .p_goal_W = in.p_ref_W,
                            .obstacles = {obstacles_.data(), static_cast<size_t>(n)}},
                           dt_s);
-  out.tracks = n;
   out.min_eta_m = 1e9;
   for (int k = 0; k < out.field.n_terms; ++k) {
     const ObstacleTerm& term = out.field.terms[static_cast<size_t>(k)];

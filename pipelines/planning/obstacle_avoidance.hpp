@@ -12,7 +12,12 @@
 // goal; flying to a goal, the set-point moves at the mission's speed and F_a pulls the vehicle back
 // onto it. The overlay is on from the first repulsive force above min_force_mps until release_s
 // after the last one, so the vehicle is back near its set-point before the mission's controller
-// takes over again. Fixed-size state; nothing allocates.
+// takes over again.
+//
+// method = evade replaces the field by App. C's time-optimal side-step (LateralEvasion): for
+// static obstacles in forward flight, the manoeuvre the perception-latency model assumes. The
+// output is then a reference (p, v, a) to fly instead of a velocity. Fixed-size state; nothing
+// allocates.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -21,14 +26,18 @@
 
 #include <span>
 #include "pipelines/estimation/obstacle_kf.hpp"
+#include "pipelines/planning/lateral_evasion.hpp"
 #include "pipelines/planning/min_volume_ellipsoid.hpp"
 #include "pipelines/planning/potential_field.hpp"
 
 namespace swiftlet::planning {
 
 struct ObstacleAvoidanceParams {
+  enum class Method { Field, Evade };
+  Method method = Method::Field;
   estimation::ObstacleKfParams tracker;
   PotentialFieldParams field;
+  LateralEvasionParams evade;
   MveeParams ellipsoid;
   // Ours (the thesis gives none): a repulsive term weaker than this does not switch the overlay on
   // (an obstacle at the edge of η_0 or nearly expired), and the overlay stays on this long after
@@ -47,8 +56,11 @@ struct ObstacleAvoidanceParams {
   double max_rate_radps = 15.0;
 
   template <class V> void visit(V& v) {
+    v.choice("method", method, {{"field", Method::Field}, {"evade", Method::Evade}},
+             "field: the potential field of D.3.2 | evade: the time-optimal side-step of App. C (C.6)");
     v.section("tracker", tracker);
     v.section("field", field);
+    v.section("evade", evade);
     v.section("ellipsoid", ellipsoid);
     v.num("min_force_mps", min_force_mps, 0.0, 100.0, "weakest repulsive term that switches the Dodge overlay on, m/s");
     v.num("release_s", release_s, 0.0, 10.0, "the overlay stays on this long after the last repulsive term, s");
@@ -75,12 +87,15 @@ struct AvoidanceInput {
 };
 
 struct AvoidanceOutput {
-  bool active = false;      // the Dodge overlay is on: fly v_cmd_W
+  bool active = false;      // the Dodge overlay is on: fly v_cmd_W, or `reference` with evade
   Eigen::Vector3d v_cmd_W = Eigen::Vector3d::Zero();
+  bool has_reference = false;  // evade: fly this reference (p, v, a), not v_cmd_W
+  msg::ReferenceState reference;
   int tracks = 0;           // obstacles tracked (each one a field term)
   double min_eta_m = 0.0;   // nearest ellipsoid surface minus the vehicle radius (1e9: none)
   double max_force_mps = 0.0;  // strongest repulsive term
   PotentialFieldOutput field;
+  bool evasion_started = false;  // evade: a side-step began at this step
 };
 
 class ObstacleAvoidance {
@@ -95,6 +110,7 @@ class ObstacleAvoidance {
 
   const ObstacleAvoidanceParams& params() const { return params_; }
   const estimation::ObstacleTracker& tracker() const { return tracker_; }
+  const LateralEvasion& evasion() const { return evasion_; }
   uint64_t detections_used() const { return used_; }
 
  private:
@@ -109,6 +125,7 @@ class ObstacleAvoidance {
   ObstacleAvoidanceParams params_;
   estimation::ObstacleTracker tracker_;
   PotentialField field_;
+  LateralEvasion evasion_;
   std::array<Shape, estimation::ObstacleTracker::kMaxTracks> shapes_{};
   std::array<Obstacle, estimation::ObstacleTracker::kMaxTracks> obstacles_{};
   int64_t last_force_ns_ = -1;

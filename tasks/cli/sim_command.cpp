@@ -143,8 +143,6 @@ int run_sim(const SimArgs& args) {
                                  {"obstacles", st.obstacles},
                                  {"stereo_matches", st.stereo_matches},
                                  {"wrong_camera", st.wrong_camera},
-                                 {"delayed", st.delayed},
-                                 {"delay_dropped", st.delay_dropped},
                                  {"process_us", histogram_us(st.process_ns)}};
   }
   if (const tasks::AvoidanceTask* av = flight.avoidance()) {
@@ -153,7 +151,10 @@ int run_sim(const SimArgs& args) {
                             {"no_estimate", st.no_estimate},
                             {"obstacles", st.obstacles},
                             {"commands", st.commands},
-                            {"activations", st.activations}};
+                            {"activations", st.activations},
+                            {"evasions", st.evasions},
+                            {"delayed", st.delayed},
+                            {"delay_dropped", st.delay_dropped}};
   }
   if (const mission::SpeedGovernor* gov = flight.mission_logic().speed_governor()) {
     // The latency-aware cap (App. C, C.9): its inputs and where it stood at the end; JSON has no

@@ -42,8 +42,9 @@ const MissionKit dodge{
     .make = make_dodge,
     .needs =
         [](const FlightConfig& cfg) {
-          return MissionNeeds{.event_detector = true,
-                              .avoidance = cfg.mission_as<mission::DodgeMissionParams>().enabled};
+          const mission::DodgeMissionParams& p = cfg.mission_as<mission::DodgeMissionParams>();
+          const bool external = p.detector == mission::DodgeMissionParams::Detector::External;
+          return MissionNeeds{.event_detector = !external, .external_obstacles = external, .avoidance = p.enabled};
         },
     .sections = kSections,
 };

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/mcap/mcap_reader.hpp"
 #include "../support/run_swiftlet.hpp"
 #include "read_summary.hpp"
 
@@ -92,15 +93,15 @@ TEST(DodgeMission, FlyingToAGoalItDodgesMoreThanTheBaseline) {
 TEST(DodgeMission, TheSpeedGovernorCapsTheCruiseAtTheMeasuredLatencysSafeSpeed) {
   const std::string flight =
       "--set dodge.scenario=fly_to_goal --set dodge.governor.enabled=true --set dodge.speed_mps=6 "
-      "--set dodge.goal_offset_m=[20,0,0] --set throw.count=0 --set duration_s=9 ";
+      "--set dodge.goal_offset_m=[20,0,0] --set throw.count=0 --set duration_s=9 --set avoidance.tracker.max_age_s=0.5 ";
   const auto slow = fly("dodge_governor_slow",
-                        flight + "--trace --set perception.added_latency_s=0.3 --set perception.added_latency_from_s=5", -1);
+                        flight + "--trace --record --set perception.added_latency_s=0.3 --set perception.added_latency_from_s=5", -1);
   const std::filesystem::path slow_dir = made_dirs().back();
   const auto fast = fly("dodge_governor_fast", flight, -1);
   const auto& g = slow["governor"];
   ASSERT_TRUE(g.is_object()) << slow.dump();
-  EXPECT_GT(slow["event_detector"]["delayed"].get<int>(), 1000);
-  EXPECT_EQ(slow["event_detector"]["delay_dropped"], 0);
+  EXPECT_GT(slow["avoidance"]["delayed"].get<int>(), 1000);
+  EXPECT_EQ(slow["avoidance"]["delay_dropped"], 0);
   EXPECT_GT(g["samples"].get<int>(), 200);  // ~1 kHz reports over the 0.5 s window
   EXPECT_GE(g["latency_q_s"].get<double>(), 0.300);
   EXPECT_LT(g["latency_q_s"].get<double>(), 0.305);  // plus at most a packet and a tick
@@ -124,6 +125,22 @@ TEST(DodgeMission, TheSpeedGovernorCapsTheCruiseAtTheMeasuredLatencysSafeSpeed) 
   ASSERT_GT(cap.size(), 100u);
   EXPECT_GT(cap.front(), 1.5 * 6.0);
   EXPECT_NEAR(cap.back(), g["cap_mps"].get<double>(), 1e-6);
+  // … and the recording's /speed_governor: one state per mission step, null before the first
+  // sample, the summary's cap at the end.
+  mcap::LogContents log;
+  mcap::ReadError err;
+  ASSERT_TRUE(mcap::read_log((slow_dir / "log.mcap").string(), log, err)) << err.what;
+  int channel = -1;
+  for (const auto& c : log.channels) channel = c.topic == "/speed_governor" ? c.id : channel;
+  ASSERT_GE(channel, 0);
+  std::vector<nlohmann::json> states;
+  for (const auto& m : log.messages) {
+    if (m.channel_id == channel) states.push_back(nlohmann::json::parse(m.data));
+  }
+  ASSERT_GT(states.size(), 200u);  // 50 Hz over the 9 s flight
+  EXPECT_TRUE(states.front()["cap_mps"].is_null());
+  EXPECT_NEAR(states.back()["cap_mps"].get<double>(), g["cap_mps"].get<double>(), 1e-9);
+  EXPECT_NEAR(states.back()["tau_s"].get<double>(), g["tau_s"].get<double>(), 1e-12);
 }
 
 TEST(DodgeMission, SameSeedGivesBitIdenticalMetrics) {

@@ -44,9 +44,14 @@ TEST(AvoidanceNoAlloc, FitDistanceAndStepAllocateNothing) {
   EXPECT_GT(out.F_r_W.norm(), 0.0);  // the step did real work
 }
 
-// The whole pipeline the dodge task runs per detection: three balls tracked at 1 kHz.
-TEST(AvoidanceNoAlloc, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
-  ObstacleAvoidance avoidance{ObstacleAvoidanceParams{}};
+// The whole pipeline the dodge task runs per detection: three balls tracked at 1 kHz, through the
+// potential field and through App. C's side-step.
+class AvoidanceNoAllocBy : public ::testing::TestWithParam<ObstacleAvoidanceParams::Method> {};
+
+TEST_P(AvoidanceNoAllocBy, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
+  ObstacleAvoidanceParams params;
+  params.method = GetParam();
+  ObstacleAvoidance avoidance{params};
   std::array<ObstacleInW, 3> seen;
   double sink = 0.0;
   auto frame = [&](int k) {
@@ -60,14 +65,25 @@ TEST(AvoidanceNoAlloc, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
     AvoidanceInput in;
     in.t_ns = t;
     in.p_WB = in.p_ref_W = Eigen::Vector3d(0, 0, 1.5);
-    sink += avoidance.step(in).v_cmd_W.norm();
+    in.v_WB = Eigen::Vector3d(2, 0, 0);
+    const AvoidanceOutput out = avoidance.step(in);
+    sink += out.v_cmd_W.norm() + out.reference.a_W.norm();
   };
   for (int k = 1; k <= 10; ++k) frame(k);
   const long before = ::swiftlet::testing::allocations();
   for (int k = 11; k <= 200; ++k) frame(k);
   EXPECT_EQ(::swiftlet::testing::allocations() - before, 0);
   EXPECT_GT(sink, 0.0);
+  if (GetParam() == ObstacleAvoidanceParams::Method::Evade) {
+    EXPECT_TRUE(avoidance.evasion().manoeuvring());
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Methods, AvoidanceNoAllocBy,
+                         ::testing::Values(ObstacleAvoidanceParams::Method::Field, ObstacleAvoidanceParams::Method::Evade),
+                         [](const ::testing::TestParamInfo<ObstacleAvoidanceParams::Method>& p) {
+                           return p.param == ObstacleAvoidanceParams::Method::Field ? "field" : "evade";
+                         });
 
 }  // namespace
 }  // namespace swiftlet::planning

@@ -107,6 +107,19 @@ TEST(ConfigFiles, EveryMissionFileIsAKnownMission) {
   }
 }
 
+// config/validation/ holds `--config` files of known missions (App. C's pillar): each loads.
+TEST(ConfigFiles, EveryValidationFileLoads) {
+  for (const auto& entry : std::filesystem::directory_iterator(kConfigDir + "/validation")) {
+    YAML::Node root;
+    std::string err;
+    ASSERT_TRUE(load_yaml_file(entry.path().string(), root, err)) << err;
+    SimConfig cfg;
+    std::vector<std::string> errors;
+    EXPECT_TRUE(load_sim_config(kConfigDir, root["mission"].as<std::string>(), entry.path().string(), {}, cfg, errors))
+        << entry.path() << ": " << (errors.empty() ? "" : errors.front());
+  }
+}
+
 // Each flight kit has a simulated world and the other way round (the two registries agree).
 TEST(ConfigFiles, EveryMissionKitHasASimKit) {
   for (const tasks::MissionKit* kit : tasks::mission_kits()) EXPECT_NE(find_sim_kit(kit->name), nullptr) << kit->name;
