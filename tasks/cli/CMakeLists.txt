@@ -1,6 +1,6 @@
 # The `swiftlet` executable and its commands: the one place where the flight graph, the drivers
 # and (with SWIFTLET_SIM) the simulator meet.
-set(CLI_SOURCES cli.cpp detect_command.cpp events_command.cpp events_render_command.cpp latency_command.cpp
+set(CLI_SOURCES cli.cpp detect_command.cpp events_command.cpp events_render_command.cpp latency_command.cpp morph_command.cpp spawn.cpp
                 missions_command.cpp replay_command.cpp report_command.cpp summary.cpp)
 if(SWIFTLET_SIM)
   list(APPEND CLI_SOURCES sim_command.cpp)

@@ -188,6 +188,15 @@ int swiftlet_main(int argc, char** argv) {
   latency_plot_cmd->add_option("figure", latency.figure, "c3 | c4 | c5 | c10");
   latency_plot_cmd->add_option("--out", latency.out, "the picture to write (.png)");
 
+  MorphArgs morph;
+  CLI::App* morph_cmd = app.add_subcommand("morph", "the foldable drone's morphologies (App. E)");
+  morph_cmd->require_subcommand(1);
+  CLI::App* morph_tradeoffs_cmd = morph_cmd->add_subcommand(
+      "tradeoffs", "Sec. E.4.2 / Fig. E.5: angular acceleration, size and hover power of X, T, H, O, normalized to X");
+  morph_tradeoffs_cmd->add_option("--vehicle", morph.vehicle, "a name in config/vehicles/ or a YAML file (default foldable_580g)");
+  morph_tradeoffs_cmd->add_flag("--json", morph.json, "as one JSON object");
+  morph_tradeoffs_cmd->add_option("--plot", morph.plot, "draw the radar chart (.png; its values as .json beside it)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -221,6 +230,10 @@ int swiftlet_main(int argc, char** argv) {
     if (detect_gap_cmd->parsed()) rc = run_detect_gap(detect_gap);
     if (events_stats_cmd->parsed()) rc = run_events_stats(events_stats);
     if (events_render_cmd->parsed()) rc = run_events_render(events_render);
+    if (morph_tradeoffs_cmd->parsed()) {
+      morph.command = "tradeoffs";
+      rc = run_morph(morph);
+    }
     for (CLI::App* c : {latency_table_cmd, latency_tolerance_cmd, latency_speed_cmd, latency_sensitivity_cmd,
                         latency_plot_cmd}) {
       if (c->parsed()) {

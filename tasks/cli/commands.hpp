@@ -88,6 +88,19 @@ int run_latency(const LatencyArgs& args);
 
 // Prints "swiftlet: error: MESSAGE" and returns kExitBadInput.
 int bad_input(const std::string& message);
+// Runs argv[0] (an absolute path) with argv and waits: its exit code, -1 if it could not run
+// (the plotting scripts: /usr/bin/python3, where Debian's python3-matplotlib is).
+int spawn_and_wait(const std::vector<std::string>& argv);
+
+// `swiftlet morph tradeoffs` (Sec. E.4.2, Fig. E.5): vehicle is a name in config/vehicles/ or a
+// YAML path.
+struct MorphArgs {
+  std::string command;  // tradeoffs
+  std::string vehicle = "foldable_580g";
+  std::string plot;     // PNG, empty: none
+  bool json = false;
+};
+int run_morph(const MorphArgs& args);
 // Where config/ and tools/ live (env SWIFTLET_CONFIG_DIR / SWIFTLET_TOOLS_DIR override the
 // source-tree defaults compiled in).
 std::string config_dir();

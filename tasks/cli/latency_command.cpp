@@ -30,7 +30,6 @@
 #include "pipelines/analysis/table_c1.hpp"
 #include "tasks/cli/commands.hpp"
 
-extern char** environ;
 
 namespace swiftlet::cli {
 
@@ -613,18 +612,6 @@ Figure figure_c10() {
   }
   f.panels.push_back(p);
   return f;
-}
-
-int spawn_and_wait(const std::vector<std::string>& argv_strings) {
-  std::vector<std::string> copy = argv_strings;
-  std::vector<char*> argv;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return -1;
-  return WEXITSTATUS(status);
 }
 
 int run_plot(const LatencyArgs& args) {

@@ -45,12 +45,11 @@ TEST(AvoidanceNoAlloc, FitDistanceAndStepAllocateNothing) {
 }
 
 // The whole pipeline the dodge task runs per detection: three balls tracked at 1 kHz, through the
-// potential field and through App. C's side-step.
-class AvoidanceNoAllocBy : public ::testing::TestWithParam<ObstacleAvoidanceParams::Method> {};
-
-TEST_P(AvoidanceNoAllocBy, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
+// potential field and through App. C's side-step. (Plain tests, not TEST_P: GCC 12 flags the
+// replaced operator delete inlined into gtest's parameter registry, -Wmismatched-new-delete.)
+void steady_detections_allocate_nothing(ObstacleAvoidanceParams::Method method) {
   ObstacleAvoidanceParams params;
-  params.method = GetParam();
+  params.method = method;
   ObstacleAvoidance avoidance{params};
   std::array<ObstacleInW, 3> seen;
   double sink = 0.0;
@@ -74,16 +73,17 @@ TEST_P(AvoidanceNoAllocBy, SteadyDetectionsThroughTheAvoidanceAllocateNothing) {
   for (int k = 11; k <= 200; ++k) frame(k);
   EXPECT_EQ(::swiftlet::testing::allocations() - before, 0);
   EXPECT_GT(sink, 0.0);
-  if (GetParam() == ObstacleAvoidanceParams::Method::Evade) {
+  if (method == ObstacleAvoidanceParams::Method::Evade) {
     EXPECT_TRUE(avoidance.evasion().manoeuvring());
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, AvoidanceNoAllocBy,
-                         ::testing::Values(ObstacleAvoidanceParams::Method::Field, ObstacleAvoidanceParams::Method::Evade),
-                         [](const ::testing::TestParamInfo<ObstacleAvoidanceParams::Method>& p) {
-                           return p.param == ObstacleAvoidanceParams::Method::Field ? "field" : "evade";
-                         });
+TEST(AvoidanceNoAlloc, SteadyDetectionsThroughTheFieldAllocateNothing) {
+  steady_detections_allocate_nothing(ObstacleAvoidanceParams::Method::Field);
+}
+TEST(AvoidanceNoAlloc, SteadyDetectionsThroughTheSideStepAllocateNothing) {
+  steady_detections_allocate_nothing(ObstacleAvoidanceParams::Method::Evade);
+}
 
 }  // namespace
 }  // namespace swiftlet::planning
