@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all clean
+.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold clean
 
 all: build
 
@@ -93,3 +93,8 @@ campaign-latency: build
 campaign-latency-all: build
 	/usr/bin/python3 tools/latency/validate_latency.py --seeds 3 --binary $(BUILD)/bin/swiftlet --out out/campaign-latency-all \
 	  $(foreach c,$(LATENCY_COMBOS) 4,0.1,5,--combo $(c)) --plot out/campaign-latency-all/latency_validation.png
+
+# Issue 09's hover flights (App. E, Table E.1): 10 seeds of fold_hover, 60 s in each of X, T, H, O
+# and a random morphology; fails if a per-axis mean is above Table E.1's or the rate loop overran.
+campaign-fold: build
+	python3 tools/fold/fold_hover_campaign.py --seeds 10 --binary $(BUILD)/bin/swiftlet --out out/campaign-fold

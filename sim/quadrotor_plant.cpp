@@ -37,6 +37,7 @@ bool operator==(const T& a, const T& b) {
 
 #include "core/msg/gravity.hpp"
 #include "core/msg/time.hpp"
+#include "pipelines/control/morphology_model.hpp"
 
 namespace swiftlet::sim {
 namespace {
@@ -57,6 +58,7 @@ SimTK::Vec3 to_simtk(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 // What the force element reads; written by the plant only between integration steps.
 struct Actuation {
   std::array<double, 4> f_N{};
+  std::array<double, 4> eta{1.0, 1.0, 1.0, 1.0};  // thrust kept after overlap losses (E.4.2)
   std::array<double, 4> theta_ref_rad{};
   std::array<double, 4> theta_ref_rate_radps{};
   std::array<double, 4> theta_err_int_rad_s{};
@@ -89,7 +91,7 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
       const size_t k = static_cast<size_t>(i);
       const SimTK::Rotation& R_WA = arm.getBodyRotation(s);
       const SimTK::Vec3 axis_W = R_WA * geo_.axis_A[k];
-      arm.applyForceToBodyPoint(s, geo_.p_rotor_A[k], act_.f_N[k] * axis_W, body_forces);
+      arm.applyForceToBodyPoint(s, geo_.p_rotor_A[k], act_.eta[k] * act_.f_N[k] * axis_W, body_forces);
       // Reaction of the rotor drag on the arm, about the rotor axis.
       arm.applyBodyTorque(s, (-geo_.spin[k] * geo_.k_drag_m * act_.f_N[k]) * axis_W, body_forces);
       const double q = arm.getOneQ(s, 0);
@@ -167,6 +169,7 @@ struct QuadrotorPlant::Impl {
   int64_t n_steps = 0;
   double gear_height_m = 0.0;
   std::array<double, 4> theta_tuned_rad{};  // arm angles at the last servo tuning
+  std::array<double, 4> theta_eta_rad{};    // arm angles of act.eta
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
@@ -186,6 +189,7 @@ struct QuadrotorPlant::Impl {
   void tune_servos();
   void heun_step();
   void update_actuators();
+  void update_overlap(bool force);
   void fill_output();
 };
 
@@ -281,6 +285,7 @@ void QuadrotorPlant::Impl::init_state() {
   }
   system.realize(s, SimTK::Stage::Position);
   tune_servos();
+  update_overlap(true);
   const double m = matter.calcSystemMass(s);
   // Resting height: gear length plus the static spring deflection.
   const double z_rest = gear_height_m + m * kGravity_mps2 / (4.0 * params.ground_k_Npm);
@@ -361,8 +366,23 @@ void QuadrotorPlant::Impl::update_actuators() {
     act.theta_ref_rate_radps[i] = d / params.step_s;
     act.theta_err_int_rad_s[i] += (act.theta_ref_rad[i] - arms[i].getOneQ(s, 0)) * params.step_s;
   }
+  update_overlap(false);
   // Simbody cannot see the actuation change: drop the cached forces.
   s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+// The overlap losses follow the arms as they are (not as commanded); recomputed once an arm has
+// moved by 1e-4 rad (the loss changes by < 1e-4 of the thrust in between).
+void QuadrotorPlant::Impl::update_overlap(bool force) {
+  std::array<double, 4> theta{};
+  bool moved = force;
+  for (size_t i = 0; i < 4; ++i) {
+    theta[i] = arms[i].getOneQ(s, 0);
+    moved |= std::abs(theta[i] - theta_eta_rad[i]) > 1e-4;
+  }
+  if (!moved) return;
+  act.eta = control::compute_morphology(vehicle, theta).thrust_efficiency;
+  theta_eta_rad = theta;
 }
 
 void QuadrotorPlant::Impl::fill_output() {
@@ -382,7 +402,7 @@ void QuadrotorPlant::Impl::fill_output() {
   for (const SimTK::Vec3& p_B : geo.p_gear_B) out.on_ground |= (X_WB * p_B)[2] < 0.0;
   for (size_t i = 0; i < 4; ++i) {
     out.theta_rad[i] = arms[i].getOneQ(s, 0);
-    out.f_rotor_N[i] = act.f_N[i];
+    out.f_rotor_N[i] = act.eta[i] * act.f_N[i];
   }
 }
 

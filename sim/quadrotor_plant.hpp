@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The simulated foldable quadrotor (Simbody): a central box on a free joint, four arms on pins
 // about body z at the pivots (E.12), arm angles held by slew-limited stiff PD servos, rotor thrusts
-// with the first-order dynamics of (E.5) and drag torque -spin k f, linear body drag, gravity and
+// with the first-order dynamics of (E.5) less the overlap losses of the arms' actual angles (E.4.2,
+// pipelines/control/rotor_overlap.hpp) and drag torque -spin k f, linear body drag, gravity and
 // penalty ground contact at four landing-gear points. Mass properties follow the part model of
 // E.3.1 (E.1-E.3). Fixed-step Heun (RK2) integration at step_s, deterministic.
 //

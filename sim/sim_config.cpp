@@ -126,6 +126,11 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
   // Prefix the override origins so messages show the key as typed.
   for (auto& [key, origin] : vorigins.overrides) origin.replace(0, 6, "--set vehicle.");
   read_params(vroot, vorigins, out.flight.vehicle, errors);
+  // The initial morphology is checked against this vehicle's servo range; a random one is drawn
+  // from the run's seed when the world is built (SimGraph).
+  if (const std::string e = out.flight.morphology_error(); !e.empty()) {
+    errors.push_back(origins.where("morphology") + ": key 'morphology': " + e);
+  }
   return errors.empty();
 }
 

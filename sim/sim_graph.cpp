@@ -10,6 +10,9 @@
 namespace swiftlet::sim {
 
 SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cfg_(cfg) {
+  cfg_.flight.seed = seed;
+  std::string morph_error;
+  if (!cfg_.flight.resolve_morphology(morph_error)) throw std::runtime_error("morphology: " + morph_error);
   const SimKit* kit = find_sim_kit(cfg_.mission());
   if (kit == nullptr) throw std::runtime_error("mission '" + cfg_.mission() + "' has no simulated world");
   world_ = kit->make(cfg_, seed);
@@ -33,6 +36,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   imu_source_ = std::make_unique<drivers::ChannelImuSource>(plant_imu);
   pose_source_ = std::make_unique<drivers::ChannelPoseSource>(plant_pose);
   motor_sink_ = std::make_unique<drivers::ChannelMotorSink>(motor);
+  servo_sink_ = std::make_unique<drivers::ChannelServoSink>(arm);
 
   Channel<msg::StateEstimate>* truth_sensors =
       world_->needs_truth() ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
@@ -42,6 +46,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   plant_task_->set_step_hook(hook);
   tasks::FlightGraph::Bindings bindings{*imu_source_, *pose_source_, *motor_sink_,
                                         world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
+  bindings.servos = servo_sink_.get();
   WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr};
   world_->bind(world_ctx);
   flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);

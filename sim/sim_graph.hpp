@@ -5,6 +5,7 @@
 //
 //   plant ─imu,pose→ [drivers] → FlightGraph → [MotorSink] → plant
 //   plant ─truth→ world's sensors → [frames, range] → FlightGraph
+//   FlightGraph → [ServoSink] → plant (the arms, folding missions)
 //   plant ─truth→ scorer ←reference,status─ mission
 #pragma once
 #include <atomic>
@@ -57,6 +58,7 @@ class SimGraph {
   std::unique_ptr<drivers::ChannelImuSource> imu_source_;
   std::unique_ptr<drivers::ChannelPoseSource> pose_source_;
   std::unique_ptr<drivers::ChannelMotorSink> motor_sink_;
+  std::unique_ptr<drivers::ChannelServoSink> servo_sink_;
   std::unique_ptr<SimVehicleTask> plant_task_;
   std::unique_ptr<MissionWorld> world_;
   std::unique_ptr<tasks::FlightGraph> flight_;

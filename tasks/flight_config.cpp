@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/flight_config.hpp"
 
+#include "pipelines/control/morphologies.hpp"
+
 #include "tasks/mission_kit.hpp"
 
 namespace swiftlet::tasks {
@@ -35,6 +37,27 @@ void FlightConfig::valid(const ParamReport& report) const {
                                              std::to_string(avoidance.tracker.max_age_s) +
                                              " s): every obstacle track would expire before the avoidance used it");
   }
+}
+
+std::string FlightConfig::morphology_error() const {
+  if (morphology.empty()) return {};
+  control::MorphologySpec spec;
+  std::string error;
+  return control::parse_morphology(morphology, vehicle, spec, error) ? std::string{} : error;
+}
+
+bool FlightConfig::resolve_morphology(std::string& error) {
+  if (morphology.empty()) return true;
+  control::MorphologySpec spec;
+  if (!control::parse_morphology(morphology, vehicle, spec, error)) return false;
+  const std::optional<std::array<double, 4>> theta = control::resolve_morphology(spec, vehicle, seed);
+  if (!theta) {
+    error = "morphology=random: no arm angles within the servo range let vehicle '" + vehicle.name + "' hover";
+    return false;
+  }
+  vehicle.theta_rad = *theta;
+  morphology = control::format_morphology_deg(*theta);
+  return true;
 }
 
 control::PositionControllerParams FlightConfig::position_controller_for_vehicle() const {
@@ -117,6 +140,11 @@ bool flight_config_from_json(const nlohmann::json& j, const std::string& origin,
     errors.push_back(origin + ": " + e.msg);
   }
   prepare_flight_config(out, ".", origins, errors);
+  if (j.contains("seed") && j["seed"].is_number_unsigned()) out.seed = j["seed"].get<uint64_t>();
+  std::string morph_error;
+  if (errors.empty() && !out.resolve_morphology(morph_error)) {
+    errors.push_back(origins.where("morphology") + ": key 'morphology': " + morph_error);
+  }
   return errors.empty();
 }
 

@@ -82,6 +82,12 @@ struct FlightConfig {
   planning::ObstacleAvoidanceParams avoidance;     // D.3.2 (dodge)
   PerceptionParams perception;
   msg::VehicleDescription vehicle;   // from the vehicle file (read separately, `vehicle.` keys)
+  // The initial arm angles (App. E): X | H | O | T | "a1,a2,a3,a4" in degrees | random; empty: the
+  // vehicle file's theta_rad. resolve_morphology() turns it into vehicle.theta_rad.
+  std::string morphology;
+  // The run's seed (not a parameter): what the flight graph draws at random (morphology=random,
+  // fold_hover's random morphology) draws from it.
+  uint64_t seed = 0;
 
   // A configuration of `kit`'s mission with every default; nullptr kit: unknown mission.
   static FlightConfig for_mission(const MissionKit& kit);
@@ -91,6 +97,7 @@ struct FlightConfig {
 
   template <class V> void visit(V& v) {
     v.text("vehicle_file", vehicle_file, "vehicle description in config/vehicles/, without .yaml");
+    v.text("morphology", morphology, "initial arm angles: X, H, O, T, 'a1,a2,a3,a4' (deg) or random; empty: the vehicle's");
     v.section("ekf", ekf);
     v.section("controller", controller);
     v.section("position_controller", position_controller);
@@ -108,6 +115,13 @@ struct FlightConfig {
     v.section("perception", perception);
   }
   void valid(const ParamReport& report) const;
+  // With the vehicle read: `morphology` checked against its servo range ("" = fine); errors name
+  // the key as `origin` gives it.
+  std::string morphology_error() const;
+  // Sets vehicle.theta_rad from `morphology` (random: drawn from `seed`) and rewrites `morphology`
+  // as the resolved angles, so a recorded configuration replays the same vehicle. false + error
+  // if it does not parse or no hoverable random morphology was found.
+  bool resolve_morphology(std::string& error);
   // The controllers' parameters with what follows from the vehicle filled in: thrust limits
   // (c_max_frac of its full thrust), drag feed-forward, the MPC's camera (B.4).
   control::PositionControllerParams position_controller_for_vehicle() const;

@@ -57,6 +57,9 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   Channel<msg::AvoidanceStatus>* status_avoid =
       avoid ? &channels_.make<msg::AvoidanceStatus>("avoidance->mission", 64) : nullptr;
 
+  if (needs.folding && b.servos == nullptr) throw std::runtime_error(cfg.mission + ": needs the arms' servos");
+  Channel<msg::ArmCommand>* arms_rate = needs.folding ? &channels_.make<msg::ArmCommand>("mission->rate_loop.arms", 8) : nullptr;
+
   if (!rate_controller_.init(cfg.vehicle, cfg.rate_controller)) {
     throw std::runtime_error("rate controller: Riccati solve or allocation failed for vehicle '" + cfg.vehicle.name + "'");
   }
@@ -66,8 +69,9 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (imu_events != nullptr) io_out.imu.push_back(imu_events);
   if (range_mission != nullptr) io_out.range.push_back(range_mission);
   sensor_io_ = std::make_unique<SensorIoTask>(b.imu, b.pose, std::move(io_out), needs.rangefinder ? b.range : nullptr);
-  rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_, RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate, cmd_avoid},
-                                              b.motors, imu_to_motor_ns);
+  rate_loop_ = std::make_unique<RateLoopTask>(rate_controller_,
+                                              RateLoopTask::Inputs{imu_rate, cmd_rate, est_rate, cmd_avoid, arms_rate},
+                                              b.motors, imu_to_motor_ns, b.servos, cfg.rate_controller.transition);
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
   if (est_tag != nullptr) est_out.push_back(est_tag);
   if (est_avoid != nullptr) est_out.push_back(est_avoid);
@@ -93,6 +97,8 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (b.status_observer != nullptr) mission_out.status.push_back(b.status_observer);
   if (status_ekf != nullptr) mission_out.status.push_back(status_ekf);
   if (ref_avoid != nullptr) mission_out.reference.push_back(ref_avoid);
+  if (arms_rate != nullptr) mission_out.arms.push_back(arms_rate);
+  if (arms_rate != nullptr && b.arm_target_observer != nullptr) mission_out.arms.push_back(b.arm_target_observer);
   mission_logic_ = cfg.kit->make(cfg);
   mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
                                            MissionTask::SensorInputs{det_mission, range_mission, status_avoid});
@@ -155,6 +161,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
                             "/reference", 16, "/reference_pose", codec::PoseInFrameCodec::schema_name(),
                             codec::PoseInFrameCodec::json_schema(), &codec::PoseInFrameCodec::encode_reference),
                         &recorder->add_topic<msg::MissionStatus>("/mission_status", 16));
+    if (arms_rate != nullptr) mission_->record_arms_to(&recorder->add_topic<msg::ArmCommand>("/arm_target", 16));
     if (mission_logic_->speed_governor() != nullptr) {
       mission_->record_governor_to(&recorder->add_topic<msg::SpeedGovernorStatus>("/speed_governor", 16));
     }

@@ -8,6 +8,7 @@
 //   event packets → event_detector ─obstacles→ avoidance ─rate/thrust→ rate_loop (dodge: the overlay)
 //                (or external obstacles ────────→ avoidance)
 //                                              avoidance ─status→ mission
+//                                              mission ─arm target→ rate_loop → ServoSink (folding)
 //
 // Which optional parts exist is the mission kit's answer (MissionKit::needs), never its name.
 // All channels and pipelines are allocated here, once; tasks hold references. The world around it
@@ -64,6 +65,9 @@ class FlightGraph {
     // outside the graph, in the mono event camera's frame C — the simulator's range-limited
     // oracle, or onboard another detector's — read by the avoidance alone.
     Channel<msg::ObstacleDetection>* obstacle_detections = nullptr;
+    // Folding missions: the arms' servos, and an observer of the mission's arm targets.
+    drivers::ServoSink* servos = nullptr;
+    Channel<msg::ArmCommand>* arm_target_observer = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const FlightConfig& cfg, Bindings bindings, Recorder* recorder);
@@ -85,6 +89,7 @@ class FlightGraph {
   const EventDetectorTask* event_detector() const { return event_task_.get(); }
   const AvoidanceTask* avoidance() const { return avoidance_task_.get(); }
   const mission::Mission& mission_logic() const { return *mission_logic_; }
+  const RateLoopTask& rate_loop() const { return *rate_loop_; }
   // The event cameras the detector runs on (empty without one).
   const std::vector<msg::CameraDescription>& event_cameras() const { return event_cameras_; }
 

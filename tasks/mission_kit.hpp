@@ -25,6 +25,7 @@ struct MissionNeeds {
   bool event_detector = false;  // event packets → asynchronous event detector (D.3.1)
   bool external_obstacles = false;  // obstacle detections bound from outside (Bindings::obstacle_detections)
   bool avoidance = false;       // the detections → obstacle avoidance → rate loop (D.3.2, the Dodge overlay)
+  bool folding = false;         // arm targets → rate loop → ServoSink (App. E: the mission changes morphology)
 };
 
 struct MissionKit {

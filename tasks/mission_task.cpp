@@ -55,6 +55,12 @@ void MissionTask::step(const Tick& tick) {
   status.done = o.done;
   reference_out_.publish(tick.now_ns, ref);
   status_out_.publish(tick.now_ns, status);
+  if (o.commands_arms) {
+    msg::ArmCommand arms;
+    arms.header.stamp_ns = tick.now_ns;
+    arms.theta_rad = o.arm_target_rad;
+    arms_out_.publish(tick.now_ns, arms);
+  }
 }
 
 }  // namespace swiftlet::tasks

@@ -10,6 +10,7 @@
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
 #include "core/recorder.hpp"
+#include "core/msg/commands.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/speed_governor_status.hpp"
 #include "core/msg/range_sample.hpp"
@@ -27,6 +28,7 @@ class MissionTask final : public Task {
   struct Outputs {
     std::vector<Channel<msg::ReferenceSegment>*> reference;
     std::vector<Channel<msg::MissionStatus>*> status;
+    std::vector<Channel<msg::ArmCommand>*> arms = {};  // missions that fold: their arm targets
   };
   struct SensorInputs {
     Channel<msg::TargetDetection>* detections = nullptr;
@@ -35,13 +37,14 @@ class MissionTask final : public Task {
   };
   MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out, SensorInputs sensors)
       : mission_(mission), estimate_in_(estimate), reference_out_(std::move(out.reference)),
-        status_out_(std::move(out.status)), sensors_(sensors) {}
+        status_out_(std::move(out.status)), arms_out_(std::move(out.arms)), sensors_(sensors) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::ReferenceSegment>* reference, Recorder::Topic<msg::MissionStatus>* status) {
     reference_out_.record_to(reference);
     status_out_.record_to(status);
   }
+  void record_arms_to(Recorder::Topic<msg::ArmCommand>* arms) { arms_out_.record_to(arms); }
   // The speed governor's state each step (missions that have one).
   void record_governor_to(Recorder::Topic<msg::SpeedGovernorStatus>* governor) { governor_out_.record_to(governor); }
 
@@ -51,6 +54,7 @@ class MissionTask final : public Task {
   Channel<msg::StateEstimate>& estimate_in_;
   Publisher<msg::ReferenceSegment> reference_out_;
   Publisher<msg::MissionStatus> status_out_;
+  Publisher<msg::ArmCommand> arms_out_;
   Publisher<msg::SpeedGovernorStatus> governor_out_;  // recorded only
   SensorInputs sensors_;
   const uint16_t counter_tau_ = trace_name("governor_tau_s");

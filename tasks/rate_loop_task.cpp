@@ -6,8 +6,12 @@
 namespace swiftlet::tasks {
 
 RateLoopTask::RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors,
-                           Histogram& imu_to_motor_ns)
-    : controller_(controller), in_(in), motors_(motors), latency_(imu_to_motor_ns) {}
+                           Histogram& imu_to_motor_ns, drivers::ServoSink* servos,
+                           const control::MorphTransitionParams& transition)
+    : controller_(controller), in_(in), motors_(motors), latency_(imu_to_motor_ns), servos_(servos),
+      transition_(transition) {
+  transition_.reset(controller_.arm_angles());
+}
 
 void RateLoopTask::step(const Tick& tick) {
   const bool fresh_imu = in_.imu.pop_latest(imu_);
@@ -20,8 +24,19 @@ void RateLoopTask::step(const Tick& tick) {
   const bool overlay = in_.avoidance != nullptr && avoidance_.armed && avoidance_.header.stamp_ns > 0 &&
                        tick.now_ns - avoidance_.header.stamp_ns <= kAvoidanceHold;
   in_.estimate.pop_latest(estimate_);
-  const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
   const double dt_s = tick.dt_ns > 0 ? ns_to_s(tick.dt_ns) : 1e-3;
+  if (in_.arm_target != nullptr && in_.arm_target->pop_latest(arm_target_)) transition_.set_target(arm_target_.theta_rad);
+  const bool moving = transition_.moving();
+  if (transition_.advance(dt_s)) {
+    ++(controller_.set_arm_angles(transition_.step()) ? morph_steps_ : morph_rejected_);
+  }
+  if (moving && servos_ != nullptr) {
+    msg::ArmCommand arms;
+    arms.header.stamp_ns = tick.now_ns;
+    arms.theta_rad = transition_.ramp();
+    servos_->write(arms);
+  }
+  const Eigen::Vector3d omega_B = imu_.omega_B - (estimate_.valid ? estimate_.b_g : Eigen::Vector3d::Zero());
   msg::MotorCommand out = controller_.step(overlay ? avoidance_ : command_, omega_B, dt_s);
   out.header.stamp_ns = tick.now_ns;
   out.header.seq = seq_++;

@@ -3,7 +3,11 @@
 // body-rate LQR + allocation (control::RateController, E.9–E.12) → MotorSink. Records the
 // imu→motor latency. Keeps flying the last command if the outer loop goes quiet. With an avoidance
 // input (the Dodge overlay, tasks/avoidance_task.hpp) its commands pre-empt the controller's for
-// as long as they keep coming: one younger than kAvoidanceHold is flown instead.
+// as long as they keep coming: one younger than kAvoidanceHold is flown instead. With a morphology
+// input (missions that fold) it walks the arms to the mission's target in small steps (E.3.2,
+// control::MorphTransition): the servos follow the transition's line every tick, and each step
+// re-solves the controller's model, gains and allocation (one warm-started Riccati solve, ~11 us,
+// inside the tick).
 #pragma once
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
@@ -27,14 +31,21 @@ class RateLoopTask final : public Task {
     Channel<msg::RateThrustCommand>& command;
     Channel<msg::StateEstimate>& estimate;  // for the gyro bias
     Channel<msg::RateThrustCommand>* avoidance = nullptr;  // the overlay's commands, or none
+    Channel<msg::ArmCommand>* arm_target = nullptr;        // the mission's morphology, or none
   };
   // The avoidance task publishes on every obstacle update (~1 kHz while the overlay is on); a
   // controller period without one hands the vehicle back.
   static constexpr int64_t kAvoidanceHold = 10 * kNsPerMs;
-  RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors, Histogram& imu_to_motor_ns);
+  // `servos` with an arm_target input; `transition` how the arms walk there.
+  RateLoopTask(control::RateController& controller, Inputs in, drivers::MotorSink& motors, Histogram& imu_to_motor_ns,
+               drivers::ServoSink* servos = nullptr, const control::MorphTransitionParams& transition = {});
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::MotorCommand>* topic) { rec_ = topic; }
+  // Counts of the morphology steps: applied, and refused by the controller (singular allocation
+  // or a failed Riccati solve: it keeps the previous model, the servos still move).
+  uint64_t morph_steps() const { return morph_steps_; }
+  uint64_t morph_rejected() const { return morph_rejected_; }
 
  private:
   TaskSpec spec_{.name = "rate_loop", .trigger = Periodic{kNsPerMs, 0}, .priority = 90};
@@ -42,6 +53,10 @@ class RateLoopTask final : public Task {
   Inputs in_;
   drivers::MotorSink& motors_;
   Histogram& latency_;
+  drivers::ServoSink* servos_;
+  control::MorphTransition transition_;
+  msg::ArmCommand arm_target_;
+  uint64_t morph_steps_ = 0, morph_rejected_ = 0;
   msg::ImuSample imu_;
   msg::RateThrustCommand command_;
   msg::RateThrustCommand avoidance_;

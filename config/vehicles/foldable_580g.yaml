@@ -1,15 +1,17 @@
 # Foldable quadrotor of Appendix E (E.4.1): 580 g take-off weight, 47 cm tip-to-tip diagonal in X,
 # 5" three-blade props on Gemfan 1806 2300KV motors, four servo-driven arms (~170° range).
 # Part masses/dimensions are our estimates for the E.3.1 model; they sum to 580 g and place the
-# rotor axes so that the X diagonal is 47 cm tip to tip: sqrt(2)·l + b + r_rot = 0.235 m.
+# rotor axes so that the X diagonal is 47 cm tip to tip: sqrt(2)·l + b + r_rot = 0.235 m, with the
+# pivots 2l = 10.8 cm apart so that the parallel arms of H and T overlap their propellers by 30 %
+# of the radius, as E.4.2 reports.
 name: foldable_580g
 m_body_kg: 0.446          # frame centre, battery, Snapdragon, servos (65 g of morphing hardware, E.4.1)
 l_body_m: 0.09
 h_body_m: 0.04
 r_body_m: [0.0, 0.0, 0.0]
 m_arm_kg: 0.010
-l_pivot_m: 0.04
-b_arm_m: 0.115
+l_pivot_m: 0.054
+b_arm_m: 0.0951
 w_arm_m: 0.015
 h_arm_m: 0.008
 m_mot_kg: 0.019           # Gemfan M1806L
@@ -29,6 +31,10 @@ motor_tilt_rad: 0.0
 drag_linear_Nspm: [0.10, 0.10, 0.15]
 servo_rate_radps: 6.0     # HS-5070MH: ~0.1 s per 60° at 7.4 V
 servo_omega_n: 200.0
+theta_min_rad: 0.0        # servo range [0, pi]: H's 0 and O's pi (the thesis: ~170°)
+theta_max_rad: 3.141592653589793
+overlap_loss_rotor: 0.73  # E.4.2: the lower propeller loses ~5 % at a 30 %-of-radius overlap
+overlap_loss_body: 1.0    # O: the frame stops the downwash over it
 imu:                      # its IMU: noise densities (the simulator samples them)
   sigma_acc_noise: 0.02   # m/s²/√Hz
   sigma_gyro_noise: 0.002 # rad/s/√Hz

@@ -57,6 +57,12 @@ struct VehicleDescription {
   Eigen::Vector3d drag_linear_Nspm = Eigen::Vector3d(0.1, 0.1, 0.2);  // body-frame linear drag
   double servo_rate_radps = 6.0;  // servo slew rate
   double servo_omega_n = 200.0;   // servo position-loop natural frequency, rad/s
+  double theta_min_rad = 0.0;     // servo range of every arm (E.2: ~170°; [0, pi] reaches H and O)
+  double theta_max_rad = 3.141592653589793;
+  // Thrust lost to overlap (E.4.2), per unit of overlapped disk area (rotor_overlap.hpp): the
+  // lower of two overlapping propellers, and a propeller over the central body.
+  double overlap_loss_rotor = 0.0;
+  double overlap_loss_body = 0.0;
   CameraDescription camera;       // the navigation camera
   EventCameraRig event_camera;    // App. D's event cameras (mono, stereo pair); unused elsewhere
   ImuNoise imu;                   // the IMU's noise (the simulator samples it; an estimator may use it)
@@ -70,6 +76,13 @@ struct VehicleDescription {
   // Values each in range but not a vehicle that can fly.
   template <class R> void valid(R& report) const {
     if (f_max_N <= f_min_N) report("f_max_N", "must exceed f_min_N");
+    if (theta_max_rad <= theta_min_rad) report("theta_max_rad", "must exceed theta_min_rad");
+    for (double t : theta_rad) {
+      if (t < theta_min_rad - 1e-9 || t > theta_max_rad + 1e-9) {
+        report("theta_rad", "arm angles must lie within [theta_min_rad, theta_max_rad]");
+        break;
+      }
+    }
     if (4.0 * f_max_N <= total_mass_kg() * kGravity_mps2) {
       report("f_max_N", "four rotors cannot lift the vehicle's " + std::to_string(total_mass_kg()) + " kg");
     }
@@ -104,6 +117,12 @@ struct VehicleDescription {
     v.num("drag_linear_Nspm", drag_linear_Nspm, 0.0, 10.0, "linear drag per body axis, N s/m");
     v.num("servo_rate_radps", servo_rate_radps, 0.1, 100.0, "servo slew rate, rad/s");
     v.num("servo_omega_n", servo_omega_n, 1.0, 2000.0, "servo loop natural frequency, rad/s");
+    v.num("theta_min_rad", theta_min_rad, -3.2, 3.2, "lower end of the arms' servo range, rad");
+    v.num("theta_max_rad", theta_max_rad, -3.2, 3.2, "upper end of the arms' servo range, rad");
+    v.num("overlap_loss_rotor", overlap_loss_rotor, 0.0, 2.0,
+          "thrust loss of the lower propeller per overlapped fraction of its disk (E.4.2)");
+    v.num("overlap_loss_body", overlap_loss_body, 0.0, 2.0,
+          "thrust loss of a propeller per fraction of its disk over the central body (E.4.2)");
     v.section("camera", camera);
     v.section("event_camera", event_camera);
     v.section("imu", imu);

@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "pipelines/control/rotor_overlap.hpp"
+
 namespace swiftlet::control {
 namespace {
 
@@ -39,7 +41,7 @@ Eigen::Vector3d arm_pivot_B(int i, double l_pivot_m) {
 }
 
 MorphologyModel compute_morphology(const msg::VehicleDescription& v,
-                                   const std::array<double, 4>& theta_rad) {
+                                   const std::array<double, 4>& theta_rad, Overlap overlap) {
   MorphologyModel m;
   const double b = v.b_arm_m;
 
@@ -95,6 +97,7 @@ MorphologyModel compute_morphology(const msg::VehicleDescription& v,
   // row. Tilted motors (A.4.1) lean t_i about the arm by motor_tilt_rad, in the sense of the
   // rotor's spin, so the lever arm adds to the drag torque: about 3x the yaw authority for a
   // cos(15°) = 3.4% loss of collective thrust. (Their in-plane forces cancel at equal thrusts.)
+  if (overlap == Overlap::Model) m.thrust_efficiency = rotor_thrust_efficiency(v, m.r_rotor_B);
   const double ca = std::cos(v.motor_tilt_rad), sa = std::sin(v.motor_tilt_rad);
   for (int i = 0; i < 4; ++i) {
     const auto k = static_cast<size_t>(i);
@@ -102,8 +105,9 @@ MorphologyModel compute_morphology(const msg::VehicleDescription& v,
     const Eigen::Vector3d dir = arm_direction_B(i, theta_rad[k]);
     const Eigen::Vector3d normal(-dir.y(), dir.x(), 0.0);  // in-plane normal of the arm, e_z x dir
     const Eigen::Vector3d t = -v.spin[k] * sa * normal + ca * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d tau = d.cross(t) - v.spin[k] * v.k_drag_m * t;
-    m.allocation(0, i) = t.z();
+    const double eta = m.thrust_efficiency[k];
+    const Eigen::Vector3d tau = eta * d.cross(t) - v.spin[k] * v.k_drag_m * t;
+    m.allocation(0, i) = eta * t.z();
     m.allocation.block<3, 1>(1, i) = tau;
   }
   return m;

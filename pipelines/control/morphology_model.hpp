@@ -17,7 +17,11 @@ struct MorphologyModel {
   Eigen::Vector3d r_CoG_B = Eigen::Vector3d::Zero();  // CoG offset from the geometric centre (E.1)
   Eigen::Matrix3d J_B = Eigen::Matrix3d::Identity();  // inertia about the CoG, body axes (E.3)
   std::array<Eigen::Vector3d, 4> r_rotor_B{};         // rotor hub centres, from the geometric centre
-  // Rows: collective thrust T, tau_x, tau_y, tau_z (about the CoG); columns: rotor thrusts f_i.
+  // Share of its thrust each rotor keeps in this morphology (overlap losses, rotor_overlap.hpp).
+  std::array<double, 4> thrust_efficiency{1.0, 1.0, 1.0, 1.0};
+  // Rows: collective thrust T, tau_x, tau_y, tau_z (about the CoG); columns: rotor thrusts f_i as
+  // commanded, so each column carries its rotor's thrust_efficiency (the drag torque does not:
+  // it follows the motor's effort).
   Eigen::Matrix4d allocation = Eigen::Matrix4d::Zero();
 };
 
@@ -36,7 +40,9 @@ Eigen::Vector3d arm_pivot_B(int i, double l_pivot_m);
 //  - rotor i at the arm tip at z = +rotor_z_offset (rotors 1, 3) or -rotor_z_offset (2, 4);
 //  - motor i directly below its rotor, stacked: z_mot = z_rot - (h_rot + h_mot) / 2;
 //  - motor_tilt_rad is not modelled (the foldable platform has none).
+// Overlap::Ignore leaves thrust_efficiency at 1 (a controller that does not know the losses).
+enum class Overlap { Model, Ignore };
 MorphologyModel compute_morphology(const msg::VehicleDescription& vehicle,
-                                   const std::array<double, 4>& theta_rad);
+                                   const std::array<double, 4>& theta_rad, Overlap overlap = Overlap::Model);
 
 }  // namespace swiftlet::control

@@ -13,17 +13,6 @@
 
 namespace swiftlet::control {
 
-const std::array<NamedMorphology, 4>& thesis_morphologies() {
-  constexpr double kPi = std::numbers::pi;
-  static const std::array<NamedMorphology, 4> kAll = {{
-      {"X", {kPi / 4, kPi / 4, kPi / 4, kPi / 4}},
-      {"T", {kPi / 2, 0.0, 0.0, kPi / 2}},
-      {"H", {0.0, kPi / 2, 0.0, kPi / 2}},
-      {"O", {kPi, kPi, kPi, kPi}},
-  }};
-  return kAll;
-}
-
 namespace {
 
 // The largest |τ| about body axis `axis` (1 roll, 2 pitch) in both senses with the hover thrust

@@ -5,27 +5,20 @@
 // the hover thrust and no other torque, divided by the inertia about that axis; the smaller of
 // the two senses), the propeller tip-to-tip size along x_B and y_B, and the hover power (∝ Σ ω³,
 // f ∝ ω²: Σ f^{3/2}), each also normalized to X as Fig. E.5 plots them (sizes and power inverted,
-// so > 1 is better than X everywhere). Propeller overlap losses (E.4.2: ~5 % for the lower of two
-// overlapping propellers) are not modelled here. Pure functions; `swiftlet morph tradeoffs`.
+// so > 1 is better than X everywhere). Propeller overlap losses (E.4.2, rotor_overlap.hpp) enter
+// through the morphology model's allocation: the hover thrusts, and so the power, include them.
+// Pure functions; `swiftlet morph tradeoffs`.
 #pragma once
 #include <array>
 #include <vector>
 
 #include "core/msg/vehicle.hpp"
+#include "pipelines/control/morphologies.hpp"
 
 namespace swiftlet::control {
 
-struct NamedMorphology {
-  const char* name;
-  std::array<double, 4> theta_rad;
-};
-// Fig. E.1's configurations in E.12's angles: X (θ_i = π/4), H (θ_1 = θ_3 = 0, θ_2 = θ_4 = π/2:
-// front arms forward, rear arms back), O (θ_i = π: folded around the body) and T (θ_1 = θ_4 = π/2,
-// θ_2 = θ_3 = 0: front arms to the sides, rear arms back). The thesis prints T as θ_1 = θ_3 = π/2,
-// θ_2 = θ_4 = 0, which by E.12 is H turned by 90° (the vehicle's yaw aside, H itself); the T its
-// text describes — the front clear, "rotors 1 and 2 nearer the CoG along x_b" working harder in
-// hover (E.4.2), the front arms "to the side" for inspection — is the one above.
-const std::array<NamedMorphology, 4>& thesis_morphologies();
+// The thesis' configurations by name are in morphologies.hpp.
+
 
 struct MorphologyTradeoff {
   std::array<double, 4> theta_rad{};

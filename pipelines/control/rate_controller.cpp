@@ -7,8 +7,9 @@ bool RateController::init(const msg::VehicleDescription& vehicle,
                           const RateControllerParams& params) {
   initialized_ = false;
   vehicle_ = vehicle;
+  params_ = params;
   theta_rad_ = vehicle.theta_rad;
-  morphology_ = compute_morphology(vehicle_, theta_rad_);
+  morphology_ = compute_morphology(vehicle_, theta_rad_, overlap());
   if (!allocation_.set_model(morphology_.allocation, vehicle_.f_min_N, vehicle_.f_max_N)) {
     return false;
   }
@@ -23,7 +24,11 @@ bool RateController::init(const msg::VehicleDescription& vehicle,
 
 bool RateController::set_arm_angles(const std::array<double, 4>& theta_rad) {
   if (!initialized_) return false;
-  const MorphologyModel candidate = compute_morphology(vehicle_, theta_rad);
+  if (!params_.morphology_aware) {
+    theta_rad_ = theta_rad;
+    return true;
+  }
+  const MorphologyModel candidate = compute_morphology(vehicle_, theta_rad, overlap());
   ControlAllocation allocation = allocation_;
   if (!allocation.set_model(candidate.allocation, vehicle_.f_min_N, vehicle_.f_max_N)) {
     return false;

@@ -11,6 +11,7 @@
 #include "core/msg/commands.hpp"
 #include "core/msg/vehicle.hpp"
 #include "pipelines/control/control_allocation.hpp"
+#include "pipelines/control/morph_transition.hpp"
 #include "pipelines/control/morphology_model.hpp"
 #include "pipelines/control/motor_model.hpp"
 #include "pipelines/control/rate_lqr.hpp"
@@ -19,8 +20,19 @@ namespace swiftlet::control {
 
 struct RateControllerParams {
   RateLqrParams lqr;
+  // Baselines of App. E's claim: false keeps the model, gains and allocation of the initial arm
+  // angles whatever the arms do (a rigid-frame controller on a folding vehicle); false for
+  // overlap_compensation leaves the overlap losses (E.4.2) out of the allocation.
+  bool morphology_aware = true;
+  bool overlap_compensation = true;
+  MorphTransitionParams transition;  // how the rate loop walks the arms to a new morphology
 
-  template <class V> void visit(V& v) { v.section("lqr", lqr); }
+  template <class V> void visit(V& v) {
+    v.section("lqr", lqr);
+    v.section("transition", transition);
+    v.flag("morphology_aware", morphology_aware, "re-solve model, gains and allocation when the arms move (E.3.2)");
+    v.flag("overlap_compensation", overlap_compensation, "allocate with the propellers' overlap losses (E.4.2)");
+  }
 };
 
 class RateController {
@@ -29,7 +41,7 @@ class RateController {
   // vehicle's theta_rad as the initial arm angles.
   bool init(const msg::VehicleDescription& vehicle, const RateControllerParams& params);
   // Morphology change: recompute model, warm-started Riccati; returns false (keeps the old model,
-  // gains and allocation) on failure.
+  // gains and allocation) on failure. Not morphology_aware: records the angles, changes nothing.
   bool set_arm_angles(const std::array<double, 4>& theta_rad);
   // One tick: cmd.c_mps2 is mass-normalized collective thrust (T = mass * c), omega_B the
   // bias-corrected gyro. Returns rotor thrusts; cmd.armed == false -> all zero and state reset.
@@ -47,6 +59,7 @@ class RateController {
 
  private:
   msg::VehicleDescription vehicle_;
+  RateControllerParams params_;
   std::array<double, 4> theta_rad_{};
   MorphologyModel morphology_;
   RateLqr lqr_;
@@ -56,6 +69,8 @@ class RateController {
   Eigen::Vector3d last_tau_des_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau_hat_ = Eigen::Vector3d::Zero();
   bool initialized_ = false;
+
+  Overlap overlap() const { return params_.overlap_compensation ? Overlap::Model : Overlap::Ignore; }
 };
 
 }  // namespace swiftlet::control

@@ -3,6 +3,7 @@
 // into the reference segment to follow now and the mode (DESIGN §3). One implementation per
 // mission (hover_mission, gap_mission); the task and the graph see only this interface.
 #pragma once
+#include <array>
 #include <limits>
 #include <cstdint>
 #include <span>
@@ -25,6 +26,10 @@ class Mission {
     msg::MissionMode mode = msg::MissionMode::Idle;
     bool mode_changed = false;
     bool done = false;
+    // Missions that fold: the morphology to be in (arm angles, E.2), set on every step once the
+    // mission commands the arms; the rate loop walks them there (control::MorphTransition).
+    bool commands_arms = false;
+    std::array<double, 4> arm_target_rad{};
   };
   // Everything a step sees, as one value: the newest estimate and what the mission's sensors
   // delivered since the last step, oldest first (landing: pad detections, rangefinder; dodge:

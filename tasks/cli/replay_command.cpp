@@ -38,6 +38,11 @@ class DiscardMotors final : public drivers::MotorSink {
  public:
   void write(const msg::MotorCommand&) override {}
 };
+// A folding mission's arms: the replayed flight graph commands them, nothing moves.
+class DiscardServos final : public drivers::ServoSink {
+ public:
+  void write(const msg::ArmCommand&) override {}
+};
 
 using Topics = std::map<std::string, std::vector<const mcap::Message*>>;
 
@@ -176,10 +181,12 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   std::unique_ptr<FramePool> frames;
   if (camera) frames = std::make_unique<FramePool>(cfg.vehicle.camera.width_px, cfg.vehicle.camera.height_px);
   DiscardMotors motors;
+  DiscardServos servos;
   tasks::ReplaySourceTask source(std::move(streams),
                                  {imu_ch, pose_ch, needs.rangefinder ? &range_ch : nullptr, frames.get()});
   tasks::FlightGraph::Bindings bindings{imu_source, pose_source, motors};
   bindings.frames = frames.get();
+  bindings.servos = &servos;
   bindings.range = needs.rangefinder ? &range_source : nullptr;
   tasks::FlightGraph flight(cfg, bindings, &recorder);
   tasks::RecorderTask recorder_task(recorder);

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "core/msg/gravity.hpp"
+#include "pipelines/control/morphology_model.hpp"
 #include "sim/quadrotor_plant.hpp"
 
 namespace swiftlet::sim {
@@ -296,6 +297,37 @@ TEST(QuadrotorPlant, UnfoldsFromOToXStably) {
   for (double t : plant.state().theta_rad) EXPECT_NEAR(t, kPi / 4, 1.0 * kPi / 180.0);
   // Angular momentum stays zero: once the arms stop, so does the body.
   EXPECT_LT(plant.state().omega_B.norm(), 0.01);
+}
+
+// E.4.2's overlap losses act at the arms' actual angles: folded to H, the lower propeller of each
+// side-by-side pair delivers ~95 % of what it is told, the upper ones all of it; in X nothing is
+// lost; and the plant's losses are the morphology model's (the controller's) at those angles.
+TEST(QuadrotorPlant, FoldedPropellersLoseThrustToOverlap) {
+  msg::VehicleDescription v;
+  v.l_pivot_m = 0.054;
+  v.b_arm_m = 0.0951;
+  v.r_rot_m = 0.0635;
+  v.overlap_loss_rotor = 0.73;
+  v.overlap_loss_body = 1.0;
+  QuadrotorPlant plant(v, air_params(10.0));
+  msg::MotorCommand m;
+  m.armed = true;
+  m.f_des_N = {1.5, 1.5, 1.5, 1.5};
+  plant.set_motor_command(m);
+  run(plant, 300);
+  for (double f : plant.state().f_rotor_N) EXPECT_NEAR(f, 1.5, 1e-3);
+  msg::ArmCommand a;
+  a.theta_rad = {0.0, kPi / 2, 0.0, kPi / 2};  // H
+  plant.set_arm_command(a);
+  run(plant, 400);
+  const auto& f = plant.state().f_rotor_N;
+  EXPECT_NEAR(f[0], 1.5, 1e-3);
+  EXPECT_NEAR(f[2], 1.5, 1e-3);
+  EXPECT_NEAR(f[1], 0.95 * 1.5, 0.01);
+  EXPECT_NEAR(f[3], 0.95 * 1.5, 0.01);
+  const auto eta = control::compute_morphology(v, plant.state().theta_rad).thrust_efficiency;
+  // (The plant recomputes its losses once an arm has moved 1e-4 rad; the servo still creeps.)
+  for (size_t i = 0; i < 4; ++i) EXPECT_NEAR(f[i], eta[i] * 1.5, 5e-4) << i;
 }
 
 TEST(QuadrotorPlant, SameInputsGiveBitIdenticalStates) {

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+// Worlds of `fold_hover` and `fold_circle`: an empty room; the scorers watch the mission's arm
+// targets and score each morphology's hold (Table E.1) or the circle flown while folding.
+#include <stdexcept>
+
+#include "sim/missions/sim_kit.hpp"
+#include "pipelines/mission/fold_circle_mission.hpp"
+#include "sim/scorers/fold_circle_scorer_task.hpp"
+#include "sim/scorers/fold_scorer_task.hpp"
+
+namespace swiftlet::sim {
+
+namespace {
+
+// An empty room whose scorer observes the mission's arm targets.
+class FoldWorld : public MissionWorld {
+ public:
+  explicit FoldWorld(const SimConfig& cfg) : cfg_(cfg) {}
+  void bind(WorldContext& ctx) override {
+    arm_target_ = &ctx.channels.make<msg::ArmCommand>("mission->scorer.arms", 64);
+    ctx.bindings.arm_target_observer = arm_target_;
+  }
+
+ protected:
+  const SimConfig& cfg_;
+  Channel<msg::ArmCommand>* arm_target_ = nullptr;
+};
+
+class FoldHoverWorld final : public FoldWorld {
+ public:
+  using FoldWorld::FoldWorld;
+  std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
+    const auto* mission = dynamic_cast<const mission::FoldHoverMission*>(&ctx.flight.mission_logic());
+    if (mission == nullptr) throw std::logic_error("fold_hover world without the fold_hover mission");
+    return std::make_unique<FoldScorerTask>(
+        FoldScorerTask::Inputs{ctx.truth, ctx.reference, ctx.status, *arm_target_}, mission->phases(),
+        cfg_.vehicle().theta_rad, s_to_ns(cfg_.duration_s), ctx.stop, &ctx.flight.rate_loop());
+  }
+};
+
+class FoldCircleWorld final : public FoldWorld {
+ public:
+  using FoldWorld::FoldWorld;
+  std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
+    const auto* mission = dynamic_cast<const mission::FoldCircleMission*>(&ctx.flight.mission_logic());
+    if (mission == nullptr) throw std::logic_error("fold_circle world without the fold_circle mission");
+    return std::make_unique<FoldCircleScorerTask>(
+        FoldCircleScorerTask::Inputs{ctx.truth, ctx.reference, ctx.status, *arm_target_}, mission->params().circle,
+        cfg_.vehicle().theta_rad, static_cast<int>(mission->phases().size()) + 1, s_to_ns(cfg_.duration_s), ctx.stop,
+        &ctx.flight.rate_loop());
+  }
+};
+
+}  // namespace
+
+namespace kits {
+extern const SimKit fold_hover;
+const SimKit fold_hover{"fold_hover", [](SimConfig& cfg, uint64_t) -> std::unique_ptr<MissionWorld> {
+                          return std::make_unique<FoldHoverWorld>(cfg);
+                        },
+                        &FoldScorerTask::metric_docs};
+extern const SimKit fold_circle;
+const SimKit fold_circle{"fold_circle", [](SimConfig& cfg, uint64_t) -> std::unique_ptr<MissionWorld> {
+                           return std::make_unique<FoldCircleWorld>(cfg);
+                         },
+                         &FoldCircleScorerTask::metric_docs};
+}  // namespace kits
+
+}  // namespace swiftlet::sim
