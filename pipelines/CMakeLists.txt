@@ -19,12 +19,13 @@ if(_perception_type STREQUAL "INTERFACE_LIBRARY")
 else()
   target_link_libraries(swiftlet_perception PUBLIC ${OpenCV_LIBS} apriltag::apriltag)
 endif()
-# Missions plan with motion primitives and estimate targets (the landing platform's EKF).
+# Missions plan with motion primitives, estimate targets (the landing platform's EKF) and choose
+# morphologies (the foldable vehicle's model).
 get_target_property(_mission_type swiftlet_mission TYPE)
 if(_mission_type STREQUAL "INTERFACE_LIBRARY")
-  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning swiftlet_estimation swiftlet_analysis)
+  target_link_libraries(swiftlet_mission INTERFACE swiftlet_planning swiftlet_estimation swiftlet_analysis swiftlet_control)
 else()
-  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation swiftlet_analysis)
+  target_link_libraries(swiftlet_mission PUBLIC swiftlet_planning swiftlet_estimation swiftlet_analysis swiftlet_control)
 endif()
 # Obstacle avoidance tracks obstacles with the estimation domain's Kalman filter (D.3.1).
 get_target_property(_planning_type swiftlet_planning TYPE)

@@ -7,36 +7,15 @@
 
 namespace swiftlet::sim {
 
-std::vector<Eigen::Vector3d> vehicle_extent_points_B(const msg::VehicleDescription& v, int points_per_disk) {
-  std::vector<Eigen::Vector3d> pts;
-  const double l = v.l_pivot_m, b = v.b_arm_m;
-  const auto& t = v.theta_rad;
-  // Rotor axes as documented in core/msg/vehicle.hpp (E.12).
-  const std::array<Eigen::Vector2d, 4> r{Eigen::Vector2d(l + b * std::cos(t[0]), l + b * std::sin(t[0])),
-                                         Eigen::Vector2d(l + b * std::sin(t[1]), -l - b * std::cos(t[1])),
-                                         Eigen::Vector2d(-l - b * std::cos(t[2]), -l - b * std::sin(t[2])),
-                                         Eigen::Vector2d(-l - b * std::sin(t[3]), l + b * std::cos(t[3]))};
-  for (int i = 0; i < 4; ++i) {
-    const double z = (i % 2 == 0 ? 1.0 : -1.0) * v.rotor_z_offset_m + v.h_mot_m;
-    pts.emplace_back(r[static_cast<size_t>(i)].x(), r[static_cast<size_t>(i)].y(), z);
-    for (int k = 0; k < points_per_disk; ++k) {
-      const double a = 2.0 * std::numbers::pi * k / points_per_disk;
-      pts.emplace_back(r[static_cast<size_t>(i)].x() + v.r_rot_m * std::cos(a),
-                       r[static_cast<size_t>(i)].y() + v.r_rot_m * std::sin(a), z);
-    }
-  }
-  const double hl = 0.5 * v.l_body_m, hh = 0.5 * v.h_body_m;
-  for (int sx : {-1, 1})
-    for (int sy : {-1, 1})
-      for (int sz : {-1, 1}) pts.emplace_back(sx * hl, sy * hl, sz * hh);
-  return pts;
-}
-
 GapCollisionMonitor::GapCollisionMonitor(const msg::GapDescription& gap, std::vector<Eigen::Vector3d> points_B)
     : gap_(gap), R_WG_(gap.R_WG()), points_B_(std::move(points_B)), prev_G_(points_B_.size()) {}
 
 double GapCollisionMonitor::plane_distance(const Eigen::Vector3d& p_WB) const {
   return (R_WG_.transpose() * (p_WB - gap_.center_W)).z();
+}
+
+void GapCollisionMonitor::set_points_B(const std::vector<Eigen::Vector3d>& points_B) {
+  if (points_B.size() == points_B_.size()) points_B_ = points_B;
 }
 
 void GapCollisionMonitor::update(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB) {

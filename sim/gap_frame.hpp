@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The gap of Appendix A in the world: a rectangular opening (width along the gap's x, height along
 // its y) in a thin frame lying in the plane z_G = 0 of the gap frame G, and the collision check of
-// the vehicle's real extents (propeller disks, arms, central body) against it. The vehicle
+// the vehicle's real extents (propeller disks, arms, central body: control::vehicle_extent_points_B)
+// against it. The vehicle
 // collides when any extent point crosses the plane inside the frame's outer border but outside the
 // opening; the clearance of a crossing is its distance to the opening's edge.
 #pragma once
@@ -16,12 +17,11 @@
 
 namespace swiftlet::sim {
 
-// Points on the vehicle's outer extents in B (propeller disk rims, rotor hubs, body box corners).
-std::vector<Eigen::Vector3d> vehicle_extent_points_B(const msg::VehicleDescription& v, int points_per_disk = 16);
-
 class GapCollisionMonitor {
  public:
   GapCollisionMonitor(const msg::GapDescription& gap, std::vector<Eigen::Vector3d> points_B);
+  // The extents moved (the arms folded); the same number of points, else ignored.
+  void set_points_B(const std::vector<Eigen::Vector3d>& points_B);
   // Feed true poses in time order.
   void update(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB);
   bool collided() const { return collided_; }

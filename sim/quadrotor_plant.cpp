@@ -226,19 +226,22 @@ void QuadrotorPlant::Impl::build() {
                                     SimTK::Body::Rigid(mp_body), SimTK::Transform());
 
   for (size_t i = 0; i < 4; ++i) {
-    // Arm frame A: origin at the pivot, x along the arm, z = body z. Arm cuboid centred at b/2,
-    // motor and rotor cylinders at the tip, all at the arm's height z_i (E.3.1).
+    // Arm frame A: origin at the pivot, x along the arm, z = body z. As the controllers'
+    // morphology model places the parts (pipelines/control/morphology_model.hpp, E.3.1): the arm
+    // cuboid centred at b/2 in the pivot plane, the rotor at the tip at its height z_i, the motor
+    // stacked directly below it.
     const double z_i = kRotorZSign[i] * v.rotor_z_offset_m;
-    const Vec3 c_arm(v.b_arm_m / 2, 0, z_i);
+    const Vec3 c_arm(v.b_arm_m / 2, 0, 0);
     const Vec3 c_tip(v.b_arm_m, 0, z_i);
+    const Vec3 c_mot(v.b_arm_m, 0, z_i - 0.5 * (v.h_rot_m + v.h_mot_m));
     const Inertia I_arm =
         v.m_arm_kg * UnitInertia::brick(v.b_arm_m / 2, v.w_arm_m / 2, v.h_arm_m / 2);
     const Inertia I_mot = v.m_mot_kg * UnitInertia::cylinderAlongZ(v.r_mot_m, v.h_mot_m / 2);
     const Inertia I_rot = v.m_rot_kg * UnitInertia::cylinderAlongZ(v.r_rot_m, v.h_rot_m / 2);
     const double m = v.m_arm_kg + v.m_mot_kg + v.m_rot_kg;
-    const Vec3 com = (v.m_arm_kg * c_arm + (v.m_mot_kg + v.m_rot_kg) * c_tip) / m;
+    const Vec3 com = (v.m_arm_kg * c_arm + v.m_mot_kg * c_mot + v.m_rot_kg * c_tip) / m;
     const Inertia I_A = I_arm.shiftFromMassCenter(-c_arm, v.m_arm_kg) +
-                        I_mot.shiftFromMassCenter(-c_tip, v.m_mot_kg) +
+                        I_mot.shiftFromMassCenter(-c_mot, v.m_mot_kg) +
                         I_rot.shiftFromMassCenter(-c_tip, v.m_rot_kg);
     const SimTK::Transform X_BF(SimTK::Rotation(kArmPhi[i], SimTK::ZAxis),
                                 Vec3(kPivotSx[i] * v.l_pivot_m, kPivotSy[i] * v.l_pivot_m, 0));

@@ -92,7 +92,7 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
     const std::string readers = known.contains(key) ? "" : readers_of(key);
     if (readers.empty()) continue;
     errors.push_back(section_origin(key) + ": key '" + key + "': mission '" + mission + "' does not read it (" +
-                     readers + " does)");
+                     readers + (readers.find(',') == std::string::npos ? " does)" : " do)"));
     foreign.push_back(key);
   }
   for (const auto& key : foreign) root.remove(key);

@@ -50,7 +50,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
   WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr};
   world_->bind(world_ctx);
   flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);
-  ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_};
+  ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_, plant_.get()};
   scorer_ = world_->make_scorer(scorer_ctx);
   if (recorder != nullptr) {
     const nlohmann::json scene = world_->scene();

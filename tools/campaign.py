@@ -41,6 +41,7 @@ def main():
     ap.add_argument("--out", default="out/campaign")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--min-success", type=float, default=0.0)
+    ap.add_argument("--config", default=None, help="mission file instead of config/missions/MISSION.yaml")
     args = ap.parse_args()
     combos = [[s for s in v.split(",") if s] for v in args.vary] or [[]]
     metrics = [m for m in args.metrics.split(",") if m]
@@ -49,7 +50,7 @@ def main():
         for ci, sets in enumerate(combos):
             for seed in range(1, args.seeds + 1):
                 out = os.path.join(args.out, f"c{ci}_s{seed}")
-                jobs.append((ci, seed, pool.submit(run_one, args.binary, args.mission, seed, sets, out)))
+                jobs.append((ci, seed, pool.submit(run_one, args.binary, args.mission, seed, sets, out, args.config)))
         results = [(ci, seed, fut.result()) for ci, seed, fut in jobs]
     table = []
     ok = True

@@ -37,37 +37,14 @@ HoverMission::Output HoverMission::step(const Inputs& in, int64_t t_ns) {
     case msg::MissionMode::Hover: {
       const double transfer = ref_.duration_s;
       if (t_mode >= transfer + params_.hover_time_s) {
-        Eigen::Vector3d low = hover_point_W_;
-        low.z() = start_W_.z() + params_.land_approach_height_m;
-        ref_ = min_jerk_segment(hover_point_W_, low, params_.land_time_s, yaw_, t_ns);
+        ref_ = land_.begin(hover_point_W_, start_W_.z(), yaw_, t_ns);
         clock_.enter(msg::MissionMode::Land, t_ns);
       }
       break;
     }
-    case msg::MissionMode::Land: {
-      const int64_t descent_t0 = clock_.entered_ns() + s_to_ns(params_.land_time_s);
-      if (t_ns >= descent_t0 && !descending_) {
-        descending_ = true;
-        // Constant-speed descent, long enough to reach well below the ground: contact ends it.
-        Eigen::Vector3d low = hover_point_W_;
-        low.z() = start_W_.z() + params_.land_approach_height_m;
-        ref_ = hold_segment(low, yaw_, t_ns, true);
-        ref_.duration_s = 60.0;
-        ref_.coeffs.col(1) = Eigen::Vector3d(0, 0, -params_.touchdown_speed_mps);
-      }
-      const bool low = x.p_WB.z() - start_W_.z() < params_.touchdown_height_m;
-      const bool still = std::abs(x.v_WB.z()) < 0.5 * params_.touchdown_speed_mps;
-      if (t_ns >= descent_t0 && low && still) {
-        if (touchdown_since_ns_ < 0) touchdown_since_ns_ = t_ns;
-        if (ns_to_s(t_ns - touchdown_since_ns_) >= params_.touchdown_hold_s) {
-          ref_ = hold_segment(x.p_WB, yaw_, t_ns, false);
-          clock_.enter(msg::MissionMode::Landed, t_ns);
-        }
-      } else {
-        touchdown_since_ns_ = -1;
-      }
+    case msg::MissionMode::Land:
+      if (land_.step(x, t_ns, ref_)) clock_.enter(msg::MissionMode::Landed, t_ns);
       break;
-    }
     default:
       ref_.armed = false;
       break;

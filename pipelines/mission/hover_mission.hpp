@@ -12,6 +12,7 @@
 #include "core/msg/reference.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/land_descent.hpp"
 #include "pipelines/mission/mode_clock.hpp"
 
 namespace swiftlet::mission {
@@ -46,7 +47,10 @@ struct HoverMissionParams {
 
 class HoverMission final : public Mission {
  public:
-  explicit HoverMission(const HoverMissionParams& params) : params_(params) {}
+  explicit HoverMission(const HoverMissionParams& params)
+      : params_(params),
+        land_({params.land_time_s, params.land_approach_height_m, params.touchdown_speed_mps, params.touchdown_height_m,
+               params.touchdown_hold_s}) {}
   Output step(const Inputs& in, int64_t t_ns) override;
   msg::MissionMode mode() const { return clock_.mode(); }
   const Eigen::Vector3d& hover_point_W() const { return hover_point_W_; }
@@ -55,8 +59,7 @@ class HoverMission final : public Mission {
   HoverMissionParams params_;
   ModeClock clock_;
   IdleGate idle_;
-  int64_t touchdown_since_ns_ = -1;
-  bool descending_ = false;
+  LandDescent land_;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d hover_point_W_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;

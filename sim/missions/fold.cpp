@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// Worlds of `fold_hover` and `fold_circle`: an empty room; the scorers watch the mission's arm
-// targets and score each morphology's hold (Table E.1) or the circle flown while folding.
+// Worlds of `fold_hover`, `fold_circle` and `fold_gap`: an empty room (with the gap's frame for
+// fold_gap); the scorers watch the mission's arm targets and score each morphology's hold (Table
+// E.1), the circle flown while folding, or the passage through the gap at the arms' true angles.
 #include <stdexcept>
 
 #include "sim/missions/sim_kit.hpp"
 #include "pipelines/mission/fold_circle_mission.hpp"
+#include "pipelines/mission/fold_gap_mission.hpp"
+#include "sim/scorers/fold_gap_scorer_task.hpp"
 #include "sim/scorers/fold_circle_scorer_task.hpp"
 #include "sim/scorers/fold_scorer_task.hpp"
 
@@ -51,6 +54,23 @@ class FoldCircleWorld final : public FoldWorld {
   }
 };
 
+class FoldGapWorld final : public MissionWorld {
+ public:
+  explicit FoldGapWorld(const SimConfig& cfg) : cfg_(cfg) {}
+  std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
+    const auto* mission = dynamic_cast<const mission::FoldGapMission*>(&ctx.flight.mission_logic());
+    if (mission == nullptr || ctx.plant == nullptr) throw std::logic_error("fold_gap world without its mission or plant");
+    return std::make_unique<FoldGapScorerTask>(FoldGapScorerTask::Inputs{ctx.truth, ctx.status}, cfg_.flight.gap,
+                                               cfg_.vehicle(), *ctx.plant, *mission, s_to_ns(cfg_.duration_s), ctx.stop,
+                                               &ctx.flight.rate_loop());
+  }
+  bool observes_reference() const override { return false; }
+  nlohmann::json scene() const override { return gap_scene(cfg_.flight.gap); }
+
+ private:
+  const SimConfig& cfg_;
+};
+
 }  // namespace
 
 namespace kits {
@@ -64,6 +84,11 @@ const SimKit fold_circle{"fold_circle", [](SimConfig& cfg, uint64_t) -> std::uni
                            return std::make_unique<FoldCircleWorld>(cfg);
                          },
                          &FoldCircleScorerTask::metric_docs};
+extern const SimKit fold_gap;
+const SimKit fold_gap{"fold_gap", [](SimConfig& cfg, uint64_t) -> std::unique_ptr<MissionWorld> {
+                        return std::make_unique<FoldGapWorld>(cfg);
+                      },
+                      &FoldGapScorerTask::metric_docs};
 }  // namespace kits
 
 }  // namespace swiftlet::sim

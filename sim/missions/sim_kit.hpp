@@ -45,6 +45,7 @@ struct ScorerContext {
   std::atomic<bool>& stop;
   const PoseSensor& pose_sensor;
   const tasks::FlightGraph& flight;
+  const QuadrotorPlant* plant = nullptr;  // the plant's own state (the arms' angles: fold_gap's collisions)
 };
 
 class MissionWorld {

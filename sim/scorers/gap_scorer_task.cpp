@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/scorers/gap_scorer_task.hpp"
 
+#include "pipelines/control/vehicle_extents.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +14,7 @@ GapScorerTask::GapScorerTask(Inputs in, const msg::GapDescription& gap, const ms
                              int64_t time_limit_ns, std::atomic<bool>& stop, double camera_rate_hz)
     : in_(in),
       gap_(gap),
-      monitor_(gap, sim::vehicle_extent_points_B(vehicle)),
+      monitor_(gap, control::vehicle_extent_points_B(vehicle, vehicle.theta_rad)),
       time_limit_ns_(time_limit_ns),
       stop_(stop),
       camera_rate_hz_(camera_rate_hz) {}

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Control benchmarks (DESIGN §6): Riccati cold/warm (E.10) and one 1 kHz rate-loop tick.
+// Control benchmarks (DESIGN §6): Riccati cold/warm (E.10), one 1 kHz rate-loop tick and one
+// morphology-transition step of the rate loop (E.3.2).
+#include <array>
+
 #include <benchmark/benchmark.h>
 
 #include "core/msg/gravity.hpp"
@@ -83,5 +86,29 @@ void BM_RateLoopTick(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RateLoopTick);
+
+// One step of an in-flight transition (E.3.2), as the rate loop runs it inside a tick: the
+// morphology model with overlap losses (E.1-E.3, E.12), the warm-started Riccati solve (E.10) and
+// the allocation inverse, alternating between two arm configurations 0.05 rad apart (X and X
+// with every arm turned by 0.05 rad: one transition step).
+void BM_RateLoopMorphStep(benchmark::State& state) {
+  auto v = bench_vehicle();
+  v.overlap_loss_rotor = 0.73;
+  v.overlap_loss_body = 1.0;
+  swiftlet::control::RateController rc;
+  if (!rc.init(v, {})) {
+    state.SkipWithError("init failed");
+    return;
+  }
+  std::array<double, 4> a = v.theta_rad, b = v.theta_rad;
+  for (double& t : b) t += 0.05;
+  bool flip = false;
+  for (auto _ : state) {
+    flip = !flip;
+    if (!rc.set_arm_angles(flip ? b : a)) state.SkipWithError("morphology step refused");
+    benchmark::DoNotOptimize(rc.gain());
+  }
+}
+BENCHMARK(BM_RateLoopMorphStep);
 
 }  // namespace

@@ -101,6 +101,29 @@ TEST(FoldCircleMission, FoldsThroughEveryMorphologyWithoutLeavingTheCircle) {
   }
 }
 
+// E.4.4's gap squeeze with automatic selection: a window narrower than X passes in H, a ceiling
+// hole in O; forced to stay in X the vehicle hits the frame of either.
+TEST(FoldGapMission, ChoosesTheMorphologyThatFitsAndPassesWhereXCollides) {
+  const std::string ceiling = "--config " + std::string(SWIFTLET_SOURCE_DIR) + "/config/validation/fold_gap_ceiling.yaml ";
+  for (const auto& [config, expected] : {std::pair{std::string(), "H"}, std::pair{ceiling, "O"}}) {
+    const auto dir = fresh_dir("fold_gap");
+    const RunResult r = run_swiftlet("sim fold_gap --seed 3 " + config + "--out " + dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto m = read_summary(dir)["metrics"];
+    EXPECT_EQ(m["morphology_chosen"], expected);
+    EXPECT_TRUE(m["passed"].get<bool>());
+    EXPECT_FALSE(m["collided"].get<bool>());
+    EXPECT_GT(m["min_clearance_m"].get<double>(), 0.0);
+    const auto forced = fresh_dir("fold_gap_x");
+    EXPECT_EQ(run_swiftlet("sim fold_gap --seed 3 " + config + "--set fold_gap.force_morphology=X --out " + forced.string())
+                  .exit_code,
+              1);
+    const auto mx = read_summary(forced)["metrics"];
+    EXPECT_TRUE(mx["collided"].get<bool>()) << expected;
+    EXPECT_LT(mx["min_clearance_m"].get<double>(), 0.0);
+  }
+}
+
 TEST(Morphology, AnyMissionStartsInTheMorphologySet) {
   const auto dir = fresh_dir("hover_h");
   const RunResult r = run_swiftlet("sim hover --seed 1 --set hover.hover_time_s=3 --set morphology=H --out " + dir.string());

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include <Eigen/Dense>
 
@@ -87,10 +88,13 @@ std::vector<Part> parts(const msg::VehicleDescription& v) {
     const Eigen::Vector3d d = arm_dir(i, v.theta_rad[static_cast<size_t>(i)]);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(std::atan2(d.y(), d.x()),
                                                 Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d base = pivot(i, v.l_pivot_m) + Eigen::Vector3d(0, 0, z_arm(i, v));
+    // The arm in the pivot plane, the rotor at its height, the motor stacked below it.
+    const Eigen::Vector3d base = pivot(i, v.l_pivot_m);
+    const Eigen::Vector3d rotor = base + v.b_arm_m * d + Eigen::Vector3d(0, 0, z_arm(i, v));
     ps.push_back({v.m_arm_kg, base + 0.5 * v.b_arm_m * d, R * J_arm * R.transpose()});
-    ps.push_back({v.m_mot_kg, base + v.b_arm_m * d, cyl(v.m_mot_kg, v.r_mot_m, v.h_mot_m)});
-    ps.push_back({v.m_rot_kg, base + v.b_arm_m * d, cyl(v.m_rot_kg, v.r_rot_m, v.h_rot_m)});
+    ps.push_back({v.m_mot_kg, rotor - Eigen::Vector3d(0, 0, 0.5 * (v.h_rot_m + v.h_mot_m)),
+                  cyl(v.m_mot_kg, v.r_mot_m, v.h_mot_m)});
+    ps.push_back({v.m_rot_kg, rotor, cyl(v.m_rot_kg, v.r_rot_m, v.h_rot_m)});
   }
   return ps;
 }
@@ -161,6 +165,28 @@ TEST(QuadrotorPlant, MassAndInertiaMatchPartModelAsymmetric) {
   EXPECT_GT(std::abs(J(0, 1)), 1e-6);  // the configuration really is asymmetric
   EXPECT_LT((plant.com_B() - cog(v)).norm(), 1e-9);
   EXPECT_LT((plant.inertia_about_com_B() - J).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The controllers' morphology model (E.1-E.3, pipelines/control/morphology_model) against
+// Simbody's own composite mass properties of the plant's multibody, at random arm angles within
+// the servo range: the same parts, so the same numbers.
+TEST(QuadrotorPlant, MorphologyModelMatchesSimbodyAtRandomArmAngles) {
+  msg::VehicleDescription v = test_vehicle();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(v.theta_min_rad, v.theta_max_rad);
+  double worst_cog = 0.0, worst_j = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    v.theta_rad = {u(rng), u(rng), u(rng), u(rng)};
+    QuadrotorPlant plant(v, air_params());
+    const control::MorphologyModel m = control::compute_morphology(v, v.theta_rad);
+    EXPECT_NEAR(plant.mass_kg(), m.mass_kg, 1e-12);
+    worst_cog = std::max(worst_cog, (plant.com_B() - m.r_CoG_B).norm());
+    worst_j = std::max(worst_j, (plant.inertia_about_com_B() - m.J_B).norm() / m.J_B.norm());
+  }
+  RecordProperty("worst_cog_m", std::to_string(worst_cog));
+  RecordProperty("worst_inertia_rel", std::to_string(worst_j));
+  EXPECT_LT(worst_cog, 1e-9);
+  EXPECT_LT(worst_j, 1e-9);
 }
 
 TEST(QuadrotorPlant, FreeFallFollowsParabola) {

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+// The `fold_gap` mission (E.4.4, Fig. E.1d): take off, fly to a point before the gap on its
+// normal, choose the morphology that fits the gap's opening (control::select_morphology: the
+// smallest change that clears it with margin; or fold_gap.force_morphology), fold, fly straight
+// through at traverse_speed_mps, unfold on the other side, move clear of the frame and land.
+// Modes: Takeoff → GapApproach → Fold → GapTraverse → Hover → Unfold → Hover → Land → Landed.
+// The gap is the configuration's (`gap.*`: what a detector reports in camera mode, known here).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/msg/gap_description.hpp"
+#include "pipelines/control/morphology_selection.hpp"
+#include "pipelines/mission/land_descent.hpp"
+#include "pipelines/mission/mission.hpp"
+#include "pipelines/mission/mode_clock.hpp"
+
+namespace swiftlet::mission {
+
+struct FoldGapMissionParams {
+  double idle_s = 1.0;
+  double takeoff_height_m = 1.0;
+  double takeoff_time_s = 3.0;
+  double approach_distance_m = 1.5;  // approach point before the gap's plane, along its normal
+  double exit_distance_m = 1.5;      // hover point after it
+  double approach_time_s = 4.0;
+  double traverse_speed_mps = 1.0;   // peak speed from approach to exit point (rest-to-rest min-jerk)
+  double settle_s = 1.5;             // hover before folding and after passing
+  double transition_s = 3.0;         // fold and unfold
+  double clear_m = 0.6;              // beyond the frame before landing (gaps in a ceiling)
+  double land_time_s = 3.0;
+  std::string force_morphology;      // X, H, O, T or "a1,a2,a3,a4": no selection (the baseline)
+  control::MorphologySelectionParams selection;
+
+  template <class V> void visit(V& v) {
+    v.num("idle_s", idle_s, 0.0, 60.0, "time on the ground before take-off, s");
+    v.num("takeoff_height_m", takeoff_height_m, 0.2, 50.0, "take-off height above the start, m");
+    v.num("takeoff_time_s", takeoff_time_s, 0.5, 60.0, "take-off duration, s");
+    v.num("approach_distance_m", approach_distance_m, 0.3, 50.0, "approach point's distance before the gap, m");
+    v.num("exit_distance_m", exit_distance_m, 0.3, 50.0, "exit point's distance after the gap, m");
+    v.num("approach_time_s", approach_time_s, 0.5, 60.0, "time to fly to the approach point, s");
+    v.num("traverse_speed_mps", traverse_speed_mps, 0.1, 10.0, "peak speed through the gap (min-jerk, rest to rest), m/s");
+    v.num("settle_s", settle_s, 0.0, 60.0, "hover before folding and after passing, s");
+    v.num("transition_s", transition_s, 0.5, 60.0, "time allowed for the fold and the unfold, s");
+    v.num("clear_m", clear_m, 0.0, 50.0, "distance kept from a horizontal gap's frame before landing, m");
+    v.num("land_time_s", land_time_s, 0.5, 60.0, "descent time to the approach height, s");
+    v.text("force_morphology", force_morphology, "fly the gap in this morphology instead of choosing (X, H, O, T or angles)");
+    v.section("selection", selection);
+  }
+};
+
+class FoldGapMission final : public Mission {
+ public:
+  // `forced`: force_morphology resolved (nullptr: choose); `initial_rad` the vehicle's angles.
+  FoldGapMission(const FoldGapMissionParams& params, const msg::GapDescription& gap, const msg::VehicleDescription& vehicle,
+                 const std::array<double, 4>* forced);
+  Output step(const Inputs& in, int64_t t_ns) override;
+  // The choice made at the approach point (found = false before, or if nothing fits).
+  const control::MorphologyChoice& choice() const { return choice_; }
+
+ private:
+  void plan(const Eigen::Vector3d& start_W);
+
+  FoldGapMissionParams params_;
+  msg::GapDescription gap_;
+  msg::VehicleDescription vehicle_;
+  bool forced_ = false;
+  std::array<double, 4> forced_rad_{};
+  ModeClock clock_;
+  IdleGate idle_;
+  LandDescent land_;
+  control::MorphologyChoice choice_;
+  std::array<double, 4> target_{};
+  Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero(), approach_W_ = Eigen::Vector3d::Zero(),
+                  exit_W_ = Eigen::Vector3d::Zero(), clear_W_ = Eigen::Vector3d::Zero();
+  double yaw_ = 0.0;
+  int phase_ = 0;  // within Hover after the gap: 0 settle, 1 to the landing spot
+  msg::ReferenceSegment ref_;
+};
+
+}  // namespace swiftlet::mission
