@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold clean
+.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
 
 all: build
 
@@ -98,3 +98,11 @@ campaign-latency-all: build
 # and a random morphology; fails if a per-axis mean is above Table E.1's or the rate loop overran.
 campaign-fold: build
 	python3 tools/fold/fold_hover_campaign.py --seeds 10 --binary $(BUILD)/bin/swiftlet --out out/campaign-fold
+
+# Issue 09's tour: 20 seeds of the default tour (circle at 1.2 m/s), 10 each at 2.5 m/s and on a
+# figure-eight; fails below 90 % landed. Forced X is the baseline: it must hit the frame every time.
+campaign-tour: build
+	python3 tools/campaign.py tour --seeds 20 --binary $(BUILD)/bin/swiftlet --out out/campaign-tour --min-success 0.9 \
+	  --metrics touchdown_err_m,min_clearance_m,time_to_land_s
+	python3 tools/campaign.py tour --seeds 10 --binary $(BUILD)/bin/swiftlet --out out/campaign-tour-variants --min-success 0.9 \
+	  --vary platform.speed_mps=2.5 --vary platform.path=figure8 --metrics touchdown_err_m,min_clearance_m,time_to_land_s

@@ -35,6 +35,18 @@ theta_min_rad: 0.0        # servo range [0, pi]: H's 0 and O's pi (the thesis: ~
 theta_max_rad: 3.141592653589793
 overlap_loss_rotor: 0.73  # E.4.2: the lower propeller loses ~5 % at a 30 %-of-radius overlap
 overlap_loss_body: 1.0    # O: the frame stops the downwash over it
+camera:                   # looking down (`tour`'s pad detection); image top = vehicle front
+  # The Snapdragon Flight board's VGA global-shutter camera (E.4.1). The real one is tilted 45°
+  # for VIO; ours looks straight down, as the landing's blind end needs the pad below the vehicle.
+  # A wide lens (~106° x 90°): the 1.2 m tag spans 58 px from the 5 m exploration height.
+  width_px: 640
+  height_px: 480
+  fx_px: 240.0
+  fy_px: 240.0
+  cx_px: 320.0
+  cy_px: 240.0
+  p_BC_m: [0.0, 0.0, -0.03]
+  tilt_down_deg: 90.0
 imu:                      # its IMU: noise densities (the simulator samples them)
   sigma_acc_noise: 0.02   # m/s²/√Hz
   sigma_gyro_noise: 0.002 # rad/s/√Hz

@@ -11,8 +11,8 @@
 namespace swiftlet::mission {
 
 FoldGapMission::FoldGapMission(const FoldGapMissionParams& params, const msg::GapDescription& gap,
-                               const msg::VehicleDescription& vehicle, const std::array<double, 4>* forced)
-    : params_(params), gap_(gap), vehicle_(vehicle), forced_(forced != nullptr),
+                               const msg::VehicleDescription& vehicle, const std::array<double, 4>* forced, End end)
+    : params_(params), gap_(gap), vehicle_(vehicle), forced_(forced != nullptr), end_(end),
       land_({.land_time_s = params.land_time_s}), target_(vehicle.theta_rad) {
   if (forced != nullptr) forced_rad_ = *forced;
 }
@@ -100,6 +100,10 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
         target_ = vehicle_.theta_rad;
         clock_.enter(msg::MissionMode::Unfold, t_ns);
       } else if (phase_ == 1 && t_mode >= params_.approach_time_s + params_.settle_s) {
+        if (end_ == End::Hover) {
+          phase_ = 2;  // done: the next leg takes over from here
+          break;
+        }
         ref_ = land_.begin(clear_W_, start_W_.z(), yaw_, t_ns);
         clock_.enter(msg::MissionMode::Land, t_ns);
       }
@@ -118,7 +122,7 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
       ref_.armed = false;
       break;
   }
-  Output out = clock_.output(ref_, clock_.mode() == msg::MissionMode::Landed);
+  Output out = clock_.output(ref_, clock_.mode() == msg::MissionMode::Landed || phase_ == 2);
   out.commands_arms = true;
   out.arm_target_rad = target_;
   return out;

@@ -4,7 +4,8 @@
 // smallest change that clears it with margin; or fold_gap.force_morphology), fold, fly straight
 // through at traverse_speed_mps, unfold on the other side, move clear of the frame and land.
 // Modes: Takeoff → GapApproach → Fold → GapTraverse → Hover → Unfold → Hover → Land → Landed.
-// The gap is the configuration's (`gap.*`: what a detector reports in camera mode, known here).
+// As a leg of a longer mission (`tour`) it ends hovering at the landing spot instead (End::Hover):
+// done there, for the next leg to take over. The gap is the configuration's (`gap.*`).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -54,12 +55,17 @@ struct FoldGapMissionParams {
 
 class FoldGapMission final : public Mission {
  public:
-  // `forced`: force_morphology resolved (nullptr: choose); `initial_rad` the vehicle's angles.
+  enum class End { Land, Hover };  // after the gap: land, or hold (done) for the next leg
+  // `forced`: force_morphology resolved (nullptr: choose).
   FoldGapMission(const FoldGapMissionParams& params, const msg::GapDescription& gap, const msg::VehicleDescription& vehicle,
-                 const std::array<double, 4>* forced);
+                 const std::array<double, 4>* forced, End end = End::Land);
   Output step(const Inputs& in, int64_t t_ns) override;
   // The choice made at the approach point (found = false before, or if nothing fits).
   const control::MorphologyChoice& choice() const { return choice_; }
+  // Where it hovers before landing (End::Hover: where it ends), and the start's height.
+  const Eigen::Vector3d& landing_spot_W() const { return clear_W_; }
+  double ground_z() const { return start_W_.z(); }
+  double yaw() const { return yaw_; }
 
  private:
   void plan(const Eigen::Vector3d& start_W);
@@ -68,6 +74,7 @@ class FoldGapMission final : public Mission {
   msg::GapDescription gap_;
   msg::VehicleDescription vehicle_;
   bool forced_ = false;
+  End end_ = End::Land;
   std::array<double, 4> forced_rad_{};
   ModeClock clock_;
   IdleGate idle_;
@@ -77,7 +84,7 @@ class FoldGapMission final : public Mission {
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero(), approach_W_ = Eigen::Vector3d::Zero(),
                   exit_W_ = Eigen::Vector3d::Zero(), clear_W_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
-  int phase_ = 0;  // within Hover after the gap: 0 settle, 1 to the landing spot
+  int phase_ = 0;  // within Hover after the gap: 0 settle, 1 to the landing spot, 2 there (End::Hover: done)
   msg::ReferenceSegment ref_;
 };
 

@@ -136,6 +136,15 @@ void LandingMission::descend(const estimation::PlatformPrediction& p, int64_t t_
   ref_ = seg;
 }
 
+void LandingMission::climb_from(const Eigen::Vector3d& from_W, double ground_z, double yaw, int64_t t_ns) {
+  yaw_ = yaw;
+  explore_z_W_ = ground_z + params_.explore_height_m;
+  waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, explore_z_W_, params_.lawnmower_spacing_m);
+  const Eigen::Vector3d above(from_W.x(), from_W.y(), explore_z_W_);
+  ref_ = min_jerk_segment(from_W, above, params_.takeoff_time_s, yaw_, t_ns);
+  clock_.enter(msg::MissionMode::Takeoff, t_ns);
+}
+
 LandingMission::Output LandingMission::step(const Inputs& in, int64_t t_ns) {
   for (const msg::TargetDetection& d : in.detections) on_detection(d);
   if (!in.ranges.empty()) range_ = in.ranges.back();
@@ -146,14 +155,7 @@ LandingMission::Output LandingMission::step(const Inputs& in, int64_t t_ns) {
   switch (clock_.mode()) {
     case msg::MissionMode::Idle:
       ref_ = hold_segment(x.p_WB, yaw_of(x.q_WB), t_ns, false);
-      if (idle_.passed(x, t_ns, params_.idle_s)) {
-        yaw_ = yaw_of(x.q_WB);
-        explore_z_W_ = x.p_WB.z() + params_.explore_height_m;
-        waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, explore_z_W_, params_.lawnmower_spacing_m);
-        const Eigen::Vector3d above = x.p_WB + Eigen::Vector3d(0, 0, params_.explore_height_m);
-        ref_ = min_jerk_segment(x.p_WB, above, params_.takeoff_time_s, yaw_, t_ns);
-        clock_.enter(msg::MissionMode::Takeoff, t_ns);
-      }
+      if (idle_.passed(x, t_ns, params_.idle_s)) climb_from(x.p_WB, x.p_WB.z(), yaw_of(x.q_WB), t_ns);
       break;
     case msg::MissionMode::Takeoff:
       if (seen) {

@@ -108,7 +108,9 @@ class LandingMission final : public Mission {
  public:
   explicit LandingMission(const LandingMissionParams& params);
   Output step(const Inputs& in, int64_t t_ns) override;
-
+  // Starts in the air instead of on the ground (a later leg of `tour`): the climb from from_W to
+  // explore_height_m above ground_z (Takeoff), then as from the ground. Call before the first step.
+  void climb_from(const Eigen::Vector3d& from_W, double ground_z, double yaw, int64_t t_ns);
 
   msg::MissionMode mode() const { return clock_.mode(); }
   const estimation::PlatformEkf& platform() const { return ekf_; }

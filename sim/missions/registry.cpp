@@ -2,7 +2,7 @@
 // The worlds the simulator flies the missions in: one per flight kit (tasks/missions/).
 #include "sim/missions/sim_kit.hpp"
 
-#define SWIFTLET_SIM_KITS(X) X(hover) X(gap) X(pampc_circle) X(pampc_hover_to_hover) X(pampc_darkness) X(track) X(landing) X(dodge) X(fold_hover) X(fold_circle) X(fold_gap)
+#define SWIFTLET_SIM_KITS(X) X(hover) X(gap) X(pampc_circle) X(pampc_hover_to_hover) X(pampc_darkness) X(track) X(landing) X(dodge) X(fold_hover) X(fold_circle) X(fold_gap) X(tour)
 
 namespace swiftlet::sim {
 

@@ -1,12 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // Mission kit `fold_gap`: fold to the morphology that fits a gap narrower than the vehicle, fly
 // through, unfold and land (App. E.4.4)
-#include <stdexcept>
-
-#include "pipelines/control/morphologies.hpp"
 #include "pipelines/mission/fold_gap_mission.hpp"
 #include "tasks/flight_config.hpp"
 #include "tasks/mission_kit.hpp"
+#include "tasks/missions/forced_morphology.hpp"
 
 namespace swiftlet::tasks::kits {
 
@@ -21,15 +19,8 @@ const MissionKit fold_gap{
     .make =
         [](const FlightConfig& cfg) -> std::unique_ptr<mission::Mission> {
           const auto& p = cfg.mission_as<mission::FoldGapMissionParams>();
-          control::MorphologySpec forced;
-          if (!p.force_morphology.empty()) {
-            std::string error;
-            if (!control::parse_morphology(p.force_morphology, cfg.vehicle, forced, error) || forced.random) {
-              throw std::runtime_error("fold_gap.force_morphology: " + (error.empty() ? "random is not a morphology to force" : error));
-            }
-          }
-          return std::make_unique<mission::FoldGapMission>(p, cfg.gap, cfg.vehicle,
-                                                           p.force_morphology.empty() ? nullptr : &forced.theta_rad);
+          const auto forced = forced_morphology(p.force_morphology, cfg.vehicle);
+          return std::make_unique<mission::FoldGapMission>(p, cfg.gap, cfg.vehicle, forced ? &*forced : nullptr);
         },
     .needs = [](const FlightConfig&) { return MissionNeeds{.folding = true}; },
     .sections = kFoldGapSections,

@@ -4,7 +4,7 @@
 #include "tasks/flight_config.hpp"
 #include "tasks/mission_kit.hpp"
 
-#define SWIFTLET_MISSION_KITS(X) X(hover) X(gap) X(pampc_circle) X(pampc_hover_to_hover) X(pampc_darkness) X(track) X(landing) X(dodge) X(fold_hover) X(fold_circle) X(fold_gap)
+#define SWIFTLET_MISSION_KITS(X) X(hover) X(gap) X(pampc_circle) X(pampc_hover_to_hover) X(pampc_darkness) X(track) X(landing) X(dodge) X(fold_hover) X(fold_circle) X(fold_gap) X(tour)
 
 namespace swiftlet::tasks {
 

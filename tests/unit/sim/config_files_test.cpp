@@ -192,8 +192,8 @@ TEST_F(StrictConfig, DuplicateKeyIsAnErrorWithBothLines) {
 TEST_F(StrictConfig, AnotherMissionsKeyIsNamedAsSuch) {
   const auto e = errors_of("hover", "", {"gap.roll_deg=45"});
   ASSERT_EQ(e.size(), 1u);
-  EXPECT_TRUE(has(e, "--set gap.roll_deg=45: key 'gap': mission 'hover' does not read it (gap, fold_gap do)")) << e[0];
-  EXPECT_TRUE(has(errors_of("gap", "", {"fault.detection_gap_s=2"}), "(landing does)"));
+  EXPECT_TRUE(has(e, "--set gap.roll_deg=45: key 'gap': mission 'hover' does not read it (gap, fold_gap, tour do)")) << e[0];
+  EXPECT_TRUE(has(errors_of("gap", "", {"fault.detection_gap_s=2"}), "(landing, tour do)"));
 }
 
 // A vehicle's sensor section in a mission file (or a --set of it) says where the sensor is described.
