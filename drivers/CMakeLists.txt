@@ -4,3 +4,4 @@
 add_library(swiftlet_drivers INTERFACE)
 target_link_libraries(swiftlet_drivers INTERFACE swiftlet_core_msg)
 add_subdirectory(events)
+add_subdirectory(mavlink)

@@ -31,6 +31,8 @@ swiftlet_test(analysis unit/analysis swiftlet_analysis)
 swiftlet_test(mission unit/mission swiftlet_mission)
 swiftlet_test(tasks unit/tasks swiftlet_tasks)
 swiftlet_test(drivers unit/drivers swiftlet_drivers_events)
+# MAVLink 2: the codec, signing, and interop with node-mavlink (tools/mavlink-peer).
+swiftlet_test(mavlink unit/mavlink swiftlet_drivers_mavlink nlohmann_json::nlohmann_json)
 # The event-based obstacle detector (D.3.1) and the obstacle tracker, on synthetic event streams.
 swiftlet_test(event unit/event swiftlet_perception swiftlet_estimation)
 # The flight build's own commands (replay, detect, report, bad input): no simulator needed.

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libsimbody-dev zlib1g-dev libzstd-dev liblz4-dev libnlopt-cxx-dev
+  libsimbody-dev zlib1g-dev libzstd-dev liblz4-dev libnlopt-cxx-dev libsodium-dev
   nodejs python3 python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libapriltag-dev
@@ -34,7 +34,8 @@ else
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# npm packages used by tests (the official MCAP reader and its zstd/lz4 decompressors), into the
+# npm packages used by tests (the official MCAP reader and its zstd/lz4 decompressors; node-mavlink,
+# the independent MAVLink peer), into the
 # project's own folder; again whenever one is missing or not at the version package.json pins.
 here="$(cd "$(dirname "$0")" && pwd)"
 npm_pinned_present() {
@@ -46,7 +47,9 @@ npm_pinned_present() {
       } catch { process.exit(1); }
     }' "$1" 2>/dev/null
 }
-if [ -f "$here/mcap-check/package-lock.json" ] && ! npm_pinned_present "$here/mcap-check"; then
-  echo "install-deps: npm ci in tools/mcap-check"
-  npm ci --prefix "$here/mcap-check" --no-audit --no-fund --loglevel=error
-fi
+for dir in mcap-check mavlink-peer; do
+  if [ -f "$here/$dir/package-lock.json" ] && ! npm_pinned_present "$here/$dir"; then
+    echo "install-deps: npm ci in tools/$dir"
+    npm ci --prefix "$here/$dir" --no-audit --no-fund --loglevel=error
+  fi
+done
