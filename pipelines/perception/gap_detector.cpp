@@ -111,10 +111,18 @@ GapDetector::GapDetector(const GapDetectorParams& params, const msg::CameraDescr
                          const msg::GapDescription& gap)
     : params_(params),
       camera_(camera),
+      gap_(gap),
       corners_G_(gap.pattern_corners_G()),
       area_ratio_(gap.pattern_area_ratio()),
       f_px_(0.5 * (camera.fx_px + camera.fy_px)),
-      max_ray_z_min_(std::cos(params.max_ray_angle_deg * M_PI / 180.0)) {}
+      max_ray_z_min_(std::cos(params.max_ray_angle_deg * M_PI / 180.0)) {
+  const auto ratio_at = [&](double opening) {
+    const double a = 0.5 * opening + gap.pattern_margin_m;
+    return (a + gap.pattern_band_m) * (a + gap.pattern_band_m) / (a * a);
+  };
+  min_area_ratio_ = ratio_at(params.max_opening_m);
+  max_area_ratio_ = ratio_at(params.min_opening_m);
+}
 
 bool GapDetector::detect(const GrayImageView& image, GapDetection& out) {
   try {
@@ -195,8 +203,13 @@ bool GapDetector::group(const GrayImageView& image, const cv::Mat& edges, const 
       if (q >= 0) {
         // The grown band makes the contours' ratio larger than the pattern's (up to 1.6x at 6 m);
         // the fitted corners are checked against the tolerance.
-        const double ratio = quads_[o].area / quads_[static_cast<size_t>(q)].area / area_ratio_;
-        if (ratio >= 1.0 - params_.area_ratio_tol && ratio <= 2.0 * (1.0 + params_.area_ratio_tol)) {
+        const double raw = quads_[o].area / quads_[static_cast<size_t>(q)].area;
+        const double ratio = raw / area_ratio_;
+        const bool plausible = params_.measure_size
+                                   ? raw >= min_area_ratio_ * (1.0 - params_.area_ratio_tol) &&
+                                         raw <= 2.0 * max_area_ratio_ * (1.0 + params_.area_ratio_tol)
+                                   : ratio >= 1.0 - params_.area_ratio_tol && ratio <= 2.0 * (1.0 + params_.area_ratio_tol);
+        if (plausible) {
           candidates_.push_back(Candidate{std::abs(ratio - 1.0), static_cast<int>(o), q});
         }
       }
@@ -302,8 +315,21 @@ bool GapDetector::pattern_from(const GrayImageView& image, const Quad& outer, co
     no[k] = fo.corner_ray[k].head<2>() / fo.corner_ray[k].z();
     ni[k] = fi.corner_ray[k].head<2>() / fi.corner_ray[k].z();
   }
-  const double ratio = std::abs(signed_area(no) / signed_area(ni));
-  if (!(std::abs(ratio / area_ratio_ - 1.0) <= params_.area_ratio_tol)) return false;
+  if (params_.measure_size) {
+    std::array<Eigen::Vector2d, 4> ni_outer_order;
+    for (size_t k = 0; k < 4; ++k) ni_outer_order[k] = ni[static_cast<size_t>(order[k])];
+    Eigen::Vector2d half;
+    if (!measure(no, ni_outer_order, half)) return false;
+    // x_G along the long side; PnP's two corner assignments cover which image side that is.
+    const double lo = std::min(half.x(), half.y()), hi = std::max(half.x(), half.y());
+    gap_.width_m = 2.0 * (hi - gap_.pattern_margin_m);
+    gap_.height_m = 2.0 * (lo - gap_.pattern_margin_m);
+    if (!(gap_.height_m >= params_.min_opening_m && gap_.width_m <= params_.max_opening_m)) return false;
+    corners_G_ = gap_.pattern_corners_G();
+  } else {
+    const double ratio = std::abs(signed_area(no) / signed_area(ni));
+    if (!(std::abs(ratio / area_ratio_ - 1.0) <= params_.area_ratio_tol)) return false;
+  }
   Slots slots;
   for (size_t k = 0; k < 4; ++k) {
     slots.corner_ray[k] = fo.corner_ray[k];
@@ -314,6 +340,37 @@ bool GapDetector::pattern_from(const GrayImageView& image, const Quad& outer, co
   }
   slots.points = fo.points + fi.points;
   return solve(slots, out);
+}
+
+bool GapDetector::measure(const std::array<Eigen::Vector2d, 4>& outer, const std::array<Eigen::Vector2d, 4>& inner,
+                          Eigen::Vector2d& inner_half) const {
+  // H: unit square corners s_k -> inner corner k (DLT, h33 = 1: 8 equations for 8 unknowns).
+  constexpr double kS[4][2] = {{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}};
+  Eigen::Matrix<double, 8, 8> A;
+  Eigen::Matrix<double, 8, 1> rhs;
+  for (size_t k = 0; k < 4; ++k) {
+    const double x = kS[k][0], y = kS[k][1], u = inner[k].x(), v = inner[k].y();
+    const Eigen::Index r = static_cast<Eigen::Index>(2 * k);
+    A.row(r) << x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y;
+    A.row(r + 1) << 0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y;
+    rhs(r) = u;
+    rhs(r + 1) = v;
+  }
+  const Eigen::Matrix<double, 8, 1> h = A.fullPivLu().solve(rhs);
+  Eigen::Matrix3d H;
+  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
+  if (!H.allFinite() || std::abs(H.determinant()) < 1e-12) return false;
+  const Eigen::Matrix3d Hinv = H.inverse();
+  double U = 0.0, V = 0.0;
+  for (size_t k = 0; k < 4; ++k) {
+    const Eigen::Vector3d p = Hinv * Eigen::Vector3d(outer[k].x(), outer[k].y(), 1.0);
+    if (!(std::abs(p.z()) > 1e-12)) return false;
+    U += 0.25 * kS[k][0] * p.x() / p.z();
+    V += 0.25 * kS[k][1] * p.y() / p.z();
+  }
+  if (!(U > 1.0 && V > 1.0)) return false;
+  inner_half = Eigen::Vector2d(gap_.pattern_band_m / (U - 1.0), gap_.pattern_band_m / (V - 1.0));
+  return inner_half.allFinite();
 }
 
 bool GapDetector::band_is_dark(const GrayImageView& image, const Quad& outer, const Quad& inner,
@@ -396,7 +453,7 @@ bool GapDetector::fit_quad(const GrayImageView& image, const Quad& q, bool band_
   return true;
 }
 
-bool GapDetector::solve(const Slots& slots, GapDetection& out) const {
+bool GapDetector::solve(const Slots& slots, GapDetection& out) {
   std::array<Eigen::Vector2d, 8> measured_px;
   for (size_t j = 0; j < 8; ++j) measured_px[j] = camera_.project(slots.corner_ray[j]);
   const auto reprojection = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const std::array<int, 8>& slot) {
@@ -453,6 +510,7 @@ bool GapDetector::solve(const Slots& slots, GapDetection& out) const {
     }
   }
   if (!(best_err < 1e29)) return false;
+  if (params_.measure_size) refine_size(measured_px, slot, R, t);
 
   // The symmetric poses T S: pattern corner k of T S is where corner perm[k] of T was seen.
   int chosen = -1;
@@ -493,7 +551,67 @@ bool GapDetector::solve(const Slots& slots, GapDetection& out) const {
   for (size_t j = 0; j < 8; ++j) out.corners_px[j] = measured_px[static_cast<size_t>(final_slot[j])];
   out.reproj_err_px = err;
   out.edge_points_used = slots.points;
+  out.width_m = gap_.width_m;
+  out.height_m = gap_.height_m;
   return true;
+}
+
+void GapDetector::refine_size(const std::array<Eigen::Vector2d, 8>& measured_px, const std::array<int, 8>& slot,
+                              Eigen::Matrix3d& R, Eigen::Vector3d& t) {
+  using Vec8 = Eigen::Matrix<double, 8, 1>;
+  using Vec16 = Eigen::Matrix<double, 16, 1>;
+  const double b = gap_.pattern_band_m;
+  // x = (rotation increment, translation, inner half sizes along x_G, y_G)
+  Eigen::Vector2d half = gap_.pattern_inner_half_m();
+  const auto residual = [&](const Eigen::Matrix3d& Rx, const Eigen::Vector3d& tx, const Eigen::Vector2d& h, Vec16& r) {
+    constexpr double kSign[4][2] = {{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}};
+    for (size_t j = 0; j < 8; ++j) {
+      const double grow = j < 4 ? b : 0.0;
+      const Eigen::Vector3d c_G(kSign[j % 4][0] * (h.x() + grow), kSign[j % 4][1] * (h.y() + grow), 0.0);
+      const Eigen::Vector3d p = Rx * c_G + tx;
+      if (!(p.z() > 0.0)) return false;
+      r.segment<2>(static_cast<Eigen::Index>(2 * j)) = camera_.project(p) - measured_px[static_cast<size_t>(slot[j])];
+    }
+    return r.allFinite();
+  };
+  const auto apply = [&](const Vec8& dx, Eigen::Matrix3d& Rx, Eigen::Vector3d& tx, Eigen::Vector2d& h) {
+    Rx = exp_so3(dx.head<3>()) * R;
+    tx = t + dx.segment<3>(3);
+    h = half + dx.tail<2>();
+  };
+  Vec16 r0;
+  if (!residual(R, t, half, r0)) return;
+  for (int it = 0; it < 6; ++it) {
+    Eigen::Matrix<double, 16, 8> J;
+    for (int i = 0; i < 8; ++i) {
+      Vec8 dx = Vec8::Zero();
+      const double step = i < 3 ? 1e-6 : 1e-6 * std::max(1.0, t.norm());
+      dx(i) = step;
+      Eigen::Matrix3d Rx;
+      Eigen::Vector3d tx;
+      Eigen::Vector2d h;
+      apply(dx, Rx, tx, h);
+      Vec16 ri;
+      if (!residual(Rx, tx, h, ri)) return;
+      J.col(i) = (ri - r0) / step;
+    }
+    const Vec8 dx = -(J.transpose() * J + 1e-9 * Eigen::Matrix<double, 8, 8>::Identity()).ldlt().solve(J.transpose() * r0);
+    Eigen::Matrix3d Rx;
+    Eigen::Vector3d tx;
+    Eigen::Vector2d h;
+    apply(dx, Rx, tx, h);
+    Vec16 r1;
+    if (!dx.allFinite() || !residual(Rx, tx, h, r1) || !(r1.squaredNorm() < r0.squaredNorm()) || h.minCoeff() <= 0.0) break;
+    R = Rx;
+    t = tx;
+    half = h;
+    r0 = r1;
+    if (dx.norm() < 1e-9) break;
+  }
+  // The long side stays x_G: the assignment chose which image side that is.
+  gap_.width_m = 2.0 * (half.x() - gap_.pattern_margin_m);
+  gap_.height_m = 2.0 * (half.y() - gap_.pattern_margin_m);
+  corners_G_ = gap_.pattern_corners_G();
 }
 
 void GapDetector::refine_on_edges(const Slots& slots, const std::array<int, 8>& side_slot, Eigen::Matrix3d& R,

@@ -28,6 +28,13 @@
 //     ratio of their areas plausible (the grown band inflates it, up to 1.6x at 6 m), and a band
 //     darker by min_band_contrast_dn than the white just outside it (this rejects the frame's own
 //     outer border and the opening, which nest with the pattern at ratios 2.04 and 1.41).
+//  5b. Size (measure_size, ours): the pattern's margin m and band b are known, the opening is
+//     not. The homography H taking the unit square to the inner quadrangle's fitted corners (step
+//     6) takes the outer corners back to (±(1 + b/a), ±(1 + b/c)), a and c the inner half sizes:
+//     exact under any perspective, so a = b/(U − 1), c = b/(V − 1) from the mean |u|, |v|. The
+//     opening is 2(a − m) x 2(c − m); the long side becomes x_G; PnP then uses those corners.
+//     PnP with those corners starts a Gauss-Newton over pose and both half sizes on all 8 corners.
+//     The nesting gates become the ratios plausible for openings in [min_opening_m, max_opening_m].
 //  6. Sub-pixel corners: each contour point of a side (less the ends, rounded by Canny) is moved
 //     across the edge, starting from the darkest sample on the band's side, to where the intensity
 //     first rises through the mean of that dark level and the brightest sample beyond it (bilinear
@@ -98,6 +105,11 @@ struct GapDetectorParams {
   double roi_margin_frac = 0.3;   // and by this share of the box's size (motion between frames)
   double max_ray_angle_deg = 80.0;  // contours beyond this angle off the optical axis are skipped
   bool refine_on_edges = true;    // Gauss-Newton on all edge points after PnP (step 8)
+  // Size unknown (ours, for the foldable's gap choice, E.4.4): the opening's width and height are
+  // measured, only the pattern's margin and band widths are known (step 5b below).
+  bool measure_size = false;
+  double min_opening_m = 0.05;    // measured sides outside [min, max] are not a gap
+  double max_opening_m = 3.0;
 
   template <class V> void visit(V& v) {
     v.num("canny_low", canny_low, 0.0, 4080.0, "Canny hysteresis low threshold (3x3 Sobel, L2 magnitude)");
@@ -111,6 +123,9 @@ struct GapDetectorParams {
     v.num("roi_margin_frac", roi_margin_frac, 0.0, 10.0, "ROI margin as a share of the last detection's size");
     v.num("max_ray_angle_deg", max_ray_angle_deg, 10.0, 89.0, "contours beyond this angle off the axis are skipped, deg");
     v.flag("refine_on_edges", refine_on_edges, "refine the PnP pose on all edge points (Gauss-Newton)");
+    v.flag("measure_size", measure_size, "measure the opening's size (only the pattern's margin and band are known)");
+    v.num("min_opening_m", min_opening_m, 0.01, 100.0, "smallest opening side measure_size accepts, m");
+    v.num("max_opening_m", max_opening_m, 0.01, 100.0, "largest opening side measure_size accepts, m");
   }
 };
 
@@ -120,6 +135,8 @@ struct GapDetection {
   double reproj_err_px = 0.0;                   // RMS over the 8 corners
   bool from_roi = false;                        // found in the ROI around the last detection
   int edge_points_used = 0;                     // sub-pixel edge points in the side fits
+  double width_m = 0.0;   // the opening's long side (x_G): measured with measure_size, else the description's
+  double height_m = 0.0;  // its short side (y_G)
 };
 
 class GapDetector {
@@ -170,15 +187,25 @@ class GapDetector {
   bool band_is_dark(const GrayImageView& image, const Quad& outer, const Quad& inner,
                     const std::array<int, 4>& inner_order) const;
   bool fit_quad(const GrayImageView& image, const Quad& q, bool band_inside, QuadFit& fit);
-  bool solve(const Slots& slots, GapDetection& out) const;
+  // measure_size: the inner quadrangle's half sizes along its first and second side from the
+  // fitted corners (normalized plane; inner corners in the outer's winding), or false.
+  bool measure(const std::array<Eigen::Vector2d, 4>& outer, const std::array<Eigen::Vector2d, 4>& inner,
+               Eigen::Vector2d& inner_half) const;
+  bool solve(const Slots& slots, GapDetection& out);
+  // measure_size: Gauss-Newton over pose and the inner half sizes on the 8 corners' reprojection
+  // (the homography's estimate fits the inner corners exactly and the outer ones on average).
+  void refine_size(const std::array<Eigen::Vector2d, 8>& measured_px, const std::array<int, 8>& slot, Eigen::Matrix3d& R,
+                   Eigen::Vector3d& t);
   // Gauss-Newton on the edge points (step 8); side_slot[j]: the slot of G side j.
   void refine_on_edges(const Slots& slots, const std::array<int, 8>& side_slot, Eigen::Matrix3d& R,
                        Eigen::Vector3d& t) const;
 
   GapDetectorParams params_;
   msg::CameraDescription camera_;
-  std::array<Eigen::Vector3d, 8> corners_G_;
-  double area_ratio_ = 1.0;
+  msg::GapDescription gap_;                   // with measure_size: the current candidate's size
+  std::array<Eigen::Vector3d, 8> corners_G_;  // gap_'s pattern corners
+  double area_ratio_ = 1.0;                   // gap_'s (with measure_size: the configured prior's)
+  double min_area_ratio_ = 1.0, max_area_ratio_ = 1.0;  // measure_size: over the plausible sizes
   double f_px_ = 1.0;  // pixels per radian near the axis, for residuals in pixels
   double max_ray_z_min_ = 0.0;  // cos(max_ray_angle)
 

@@ -112,6 +112,56 @@ TEST(GapDetector, AccuracyAcrossDistancesAndInclinations) {
   }
 }
 
+// measure_size (step 5b): with only the pattern's margin and band known, the opening's size
+// comes out of the image, for openings the configured one says nothing about; the detector that
+// assumes the configured size does not find them at all.
+TEST(GapDetector, MeasuresTheOpeningWhenItsSizeIsUnknown) {
+  const msg::CameraDescription cam = gap_camera();
+  sim::CameraRenderer renderer(cam, sim::RenderParams{}, 3);
+  struct Opening {
+    double roll_deg, width_m, height_m;
+  };
+  // fold_gap's window, the thesis' vertical (28 x 26 cm) and horizontal (32 x 32 cm) gaps (E.4.4),
+  // and a large inclined one.
+  const Opening openings[] = {{90.0, 0.80, 0.30}, {90.0, 0.28, 0.26}, {0.0, 0.32, 0.32}, {30.0, 1.20, 0.50}};
+  GapDetectorParams measuring;
+  measuring.measure_size = true;
+  const msg::GapDescription prior = gap_at(30.0, 0.0);  // 0.80 x 0.28: the configured default
+  uint64_t frame = 0;
+  std::printf("opening       distance  width err cm  height err cm\n");
+  for (const Opening& o : openings) {
+    msg::GapDescription g = gap_at(o.roll_deg, 0.0);
+    g.width_m = o.width_m;
+    g.height_m = o.height_m;
+    const sim::Scene scene = gap_scene(g);
+    for (const double d : {1.0, 1.5, 2.0, 3.0}) {
+      // The size's error grows as a^2 d / (b f) (a the inner half size, b the band): the large
+      // opening is measured to 2 m.
+      if (o.width_m > 1.0 && d > 2.0) continue;
+      const Eigen::Isometry3d T_WC = camera_pose(g, cam, d, Eigen::Vector2d(0.1 * d, 0.05 * d), 5.0);
+      const auto image = renderer.render(scene, T_WC, frame++);
+      GapDetector detector(measuring, cam, prior);
+      GapDetection det;
+      ASSERT_TRUE(detector.detect(view_of(image), det)) << o.width_m << " x " << o.height_m << " at " << d << " m";
+      const double ew = 100.0 * (det.width_m - o.width_m), eh = 100.0 * (det.height_m - o.height_m);
+      std::printf("%.2f x %.2f   %4.1f m    %+6.2f        %+6.2f\n", o.width_m, o.height_m, d, ew, eh);
+      const double tol_cm = d <= 2.0 ? 1.0 : 2.0;
+      EXPECT_LT(std::abs(ew), tol_cm) << o.width_m << " x " << o.height_m << " at " << d << " m";
+      EXPECT_LT(std::abs(eh), tol_cm) << o.width_m << " x " << o.height_m << " at " << d << " m";
+      // The pose with the measured size: the gap's centre where it is.
+      const Eigen::Isometry3d T_CG = T_WC.inverse() * T_WG(g);
+      EXPECT_LT((det.T_CG.translation() - T_CG.translation()).norm(), 0.01 * d + 0.01);
+      EXPECT_GT(std::abs(det.T_CG.linear().col(2).dot(T_CG.linear().col(2))), std::cos((d <= 2.0 ? 2.0 : 3.0) * M_PI / 180.0));
+      if (std::abs(o.width_m - prior.width_m) > 0.05 || std::abs(o.height_m - prior.height_m) > 0.05) {
+        GapDetector assuming(GapDetectorParams{}, cam, prior);
+        GapDetection wrong;
+        EXPECT_FALSE(assuming.detect(view_of(image), wrong) && std::abs(wrong.T_CG.translation().z() - T_CG.translation().z()) < 0.05)
+            << "the configured size fitted a " << o.width_m << " x " << o.height_m << " opening";
+      }
+    }
+  }
+}
+
 TEST(GapDetector, FailsCleanlyWithoutTheGapAndOnBadViews) {
   const msg::CameraDescription cam = gap_camera();
   const msg::GapDescription g = gap_at(30.0, 0.0);
