@@ -368,6 +368,31 @@ bool Codec<msg::TargetDetection>::decode(const json& j, msg::TargetDetection& m,
   return f.ok();
 }
 
+// ---- GapSighting ----------------------------------------------------------------------------
+const char* Codec<msg::GapSighting>::schema_name() { return "swiftlet.GapSighting"; }
+const std::string& Codec<msg::GapSighting>::json_schema() {
+  static const std::string s =
+      schema("GapSighting", {{"header", kHeader}, {"center_W", kVec3}, {"q_WG", kQuat}, {"width_m", kNumber},
+                             {"height_m", kNumber}, {"distance_m", kNumber}, {"reprojection_px", kNumber}});
+  return s;
+}
+json Codec<msg::GapSighting>::encode(const msg::GapSighting& m) {
+  return {{"header", header(m.header)},   {"center_W", vec3(m.center_W)}, {"q_WG", quat(m.q_WG)},
+          {"width_m", m.width_m},         {"height_m", m.height_m},       {"distance_m", m.distance_m},
+          {"reprojection_px", m.reprojection_px}};
+}
+bool Codec<msg::GapSighting>::decode(const json& j, msg::GapSighting& m, std::string& error) {
+  Fields f(j, error);
+  f.header(m.header);
+  f.vec3("center_W", m.center_W);
+  f.quat("q_WG", m.q_WG);
+  f.num("width_m", m.width_m);
+  f.num("height_m", m.height_m);
+  f.num("distance_m", m.distance_m);
+  f.num("reprojection_px", m.reprojection_px);
+  return f.ok();
+}
+
 // ---- RangeSample -----------------------------------------------------------------------------
 const char* Codec<msg::RangeSample>::schema_name() { return "swiftlet.RangeSample"; }
 const std::string& Codec<msg::RangeSample>::json_schema() {

@@ -13,6 +13,7 @@
 #include "core/frame_pool.hpp"
 #include "core/msg/avoidance_status.hpp"
 #include "core/msg/commands.hpp"
+#include "core/msg/gap_sighting.hpp"
 #include "core/msg/imu_sample.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/pose_measurement.hpp"
@@ -47,6 +48,7 @@ SWIFTLET_DECLARE_CODEC(msg::ArmCommand)
 SWIFTLET_DECLARE_CODEC(msg::ReferenceSegment)
 SWIFTLET_DECLARE_CODEC(msg::MissionStatus)
 SWIFTLET_DECLARE_CODEC(msg::TargetDetection)
+SWIFTLET_DECLARE_CODEC(msg::GapSighting)
 SWIFTLET_DECLARE_CODEC(msg::RangeSample)
 SWIFTLET_DECLARE_CODEC(msg::AvoidanceStatus)
 SWIFTLET_DECLARE_CODEC(msg::SpeedGovernorStatus)

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/msg/gap_description.hpp"
 #include "core/param_loader.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/platform_path.hpp"
@@ -30,6 +31,28 @@
 namespace swiftlet::sim {
 
 // The simulated landing world beyond the platform itself (mission `landing`).
+// Where the world's gap differs from the one the flight is told (`gap.*`, then only a prior of
+// where to look): fold_gap in camera mode measures the real one. Sim only.
+struct GapTruthParams {
+  Eigen::Vector3d offset_W_m = Eigen::Vector3d::Zero();  // the frame stands this far from gap.center_W
+  double roll_offset_deg = 0.0;                           // and turned this much more about W x
+  double width_m = 0.0;                                   // opening sides; 0: as gap.width_m, gap.height_m
+  double height_m = 0.0;
+  template <class V> void visit(V& v) {
+    v.num("offset_W_m", offset_W_m, -100.0, 100.0, "the world's gap centre minus gap.center_W, m");
+    v.num("roll_offset_deg", roll_offset_deg, -90.0, 90.0, "the world's gap roll minus gap.roll_deg, deg");
+    v.num("width_m", width_m, 0.0, 10.0, "the world's opening width (0: gap.width_m), m");
+    v.num("height_m", height_m, 0.0, 10.0, "the world's opening height (0: gap.height_m), m");
+  }
+  msg::GapDescription applied_to(msg::GapDescription g) const {
+    g.center_W += offset_W_m;
+    g.roll_deg += roll_offset_deg;
+    if (width_m > 0.0) g.width_m = width_m;
+    if (height_m > 0.0) g.height_m = height_m;
+    return g;
+  }
+};
+
 struct LandingSimParams {
   double camera_rate_hz = 20.0;  // down-camera frames (F.2.2: detection at 20 Hz)
   double touchdown_tol_m = 0.25; // success: touch-down this close to the pad centre (issue 05)
@@ -63,6 +86,7 @@ struct SimConfig {
   RangefinderParams rangefinder;
   RenderParams render;
   LandingSimParams landing_sim;
+  GapTruthParams gap_truth;           // fold_gap: the world's gap where it is not the configured one
   FaultParams fault;
   EventCameraSimParams event_camera;  // App. D's event cameras (worlds that read "event_camera")
   ThrowParams throws;                 // objects thrown at the vehicle (worlds that read "throw")
@@ -84,6 +108,7 @@ struct SimConfig {
     if (reads("rangefinder")) v.section("rangefinder", rangefinder);
     if (reads("render")) v.section("render", render);
     if (reads("landing_sim")) v.section("landing_sim", landing_sim);
+    if (reads("gap_truth")) v.section("gap_truth", gap_truth);
     if (reads("fault")) v.section("fault", fault);
     if (reads("event_camera")) v.section("event_camera", event_camera);
     if (reads("throw")) v.section("throw", throws);

@@ -60,6 +60,11 @@ bool FlightConfig::resolve_morphology(std::string& error) {
   return true;
 }
 
+const msg::CameraDescription& FlightConfig::frames_camera() const {
+  const bool sightings = kit != nullptr && kit->needs != nullptr && kit->needs(*this).gap_sightings;
+  return sightings ? vehicle.forward_camera : vehicle.camera;
+}
+
 control::PositionControllerParams FlightConfig::position_controller_for_vehicle() const {
   control::PositionControllerParams p = position_controller;
   p.drag_per_mass_B = vehicle.drag_linear_Nspm / vehicle.total_mass_kg();

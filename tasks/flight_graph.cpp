@@ -25,7 +25,12 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
       tags ? &channels_.make<msg::TargetDetection>("tag_detector->mission", 16) : nullptr;
   Channel<msg::RangeSample>* range_mission = needs.rangefinder ? &channels_.make<msg::RangeSample>("range->mission", 32) : nullptr;
   const bool gap_camera = needs.gap_detector;
-  if (gap_camera && b.frames == nullptr) throw std::runtime_error(cfg.mission + ": needs the forward camera's frames");
+  const bool sightings = needs.gap_sightings;
+  if (gap_camera && sightings) throw std::runtime_error(cfg.mission + ": gap poses for the EKF or gap sightings, not both");
+  if ((gap_camera || sightings) && b.frames == nullptr) throw std::runtime_error(cfg.mission + ": needs the forward camera's frames");
+  if (sightings && tags) throw std::runtime_error(cfg.mission + ": one camera's frames: tags or gap sightings, not both");
+  Channel<msg::StateEstimate>* est_gap = sightings ? &channels_.make<msg::StateEstimate>("ekf->gap_detector", 32) : nullptr;
+  Channel<msg::GapSighting>* gap_mission = sightings ? &channels_.make<msg::GapSighting>("gap_detector->mission", 16) : nullptr;
   Channel<msg::PoseMeasurement>* pose_gap =
       gap_camera ? &channels_.make<msg::PoseMeasurement>("gap_detector->ekf", 16) : nullptr;
   Channel<msg::MissionStatus>* status_ekf =
@@ -75,6 +80,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   std::vector<Channel<msg::StateEstimate>*> est_out{&est_ctrl, &est_rate, &est_mission};
   if (est_tag != nullptr) est_out.push_back(est_tag);
   if (est_avoid != nullptr) est_out.push_back(est_avoid);
+  if (est_gap != nullptr) est_out.push_back(est_gap);
   ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf, pose_gap, status_ekf}, std::move(est_out),
                                         imu_to_estimate_ns);
   const control::PositionControllerParams position = cfg.position_controller_for_vehicle();
@@ -101,7 +107,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (arms_rate != nullptr && b.arm_target_observer != nullptr) mission_out.arms.push_back(b.arm_target_observer);
   mission_logic_ = cfg.kit->make(cfg);
   mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
-                                           MissionTask::SensorInputs{det_mission, range_mission, status_avoid});
+                                           MissionTask::SensorInputs{det_mission, range_mission, status_avoid, gap_mission});
   if (tags) {
     tag_detector_ = std::make_unique<perception::TagDetector>(cfg.tag_detector);
     std::vector<Channel<msg::TargetDetection>*> det_out{det_mission};
@@ -115,6 +121,17 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (b.gap_pose_observer != nullptr) gap_out.push_back(b.gap_pose_observer);
     gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.camera, cfg.gap, *b.frames,
                                                   std::move(gap_out));
+  }
+  if (sightings) {
+    // The gap's size is what is looked for: only the pattern's margin and band are taken as known.
+    perception::GapDetectorParams measuring = cfg.gap_detector;
+    measuring.measure_size = true;
+    gap_detector_ = std::make_unique<perception::GapDetector>(measuring, cfg.vehicle.forward_camera, cfg.gap);
+    std::vector<Channel<msg::GapSighting>*> out{gap_mission};
+    if (b.gap_sighting_observer != nullptr) out.push_back(b.gap_sighting_observer);
+    gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.forward_camera, cfg.gap,
+                                                  *b.frames, std::vector<Channel<msg::PoseMeasurement>*>{},
+                                                  GapDetectorTask::Sightings{est_gap, std::move(out)});
   }
 
   if (needs.event_detector) {
@@ -140,14 +157,15 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
                           &recorder->add_topic<msg::PoseMeasurement>("/pose", 32),
                           needs.rangefinder ? &recorder->add_topic<msg::RangeSample>("/range", 16) : nullptr);
     // One camera feeds the detector of this mission; its frames are recorded where they enter.
-    const msg::CameraDescription& camera = cfg.vehicle.camera;
+    const msg::CameraDescription& camera = cfg.frames_camera();
     if (tag_task_) {
       tag_task_->record_to(&recorder->add_topic<msg::TargetDetection>("/detection", 8),
                            &recorder->add_frame_topic("/camera", camera.width_px, camera.height_px));
     }
     if (gap_task_) {
-      gap_task_->record_to(&recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8),
+      gap_task_->record_to(gap_camera ? &recorder->add_topic<msg::PoseMeasurement>("/gap_pose", 8) : nullptr,
                            &recorder->add_frame_topic("/camera", camera.width_px, camera.height_px));
+      if (sightings) gap_task_->record_sightings_to(&recorder->add_topic<msg::GapSighting>("/gap_sighting", 8));
     }
     ekf_task_->record_to(&recorder->add_topic<msg::StateEstimate>(
         "/estimate", 64, "/estimate_pose", codec::PoseInFrameCodec::schema_name(), codec::PoseInFrameCodec::json_schema(),

@@ -56,6 +56,8 @@ class FlightGraph {
     Channel<msg::TargetDetection>* detection_observer = nullptr;
     // Gap in camera mode: the forward camera's frames (`frames`) and an observer of the gap poses.
     Channel<msg::PoseMeasurement>* gap_pose_observer = nullptr;
+    // fold_gap in camera mode: the forward camera's frames (`frames`) and an observer of the gaps seen.
+    Channel<msg::GapSighting>* gap_sighting_observer = nullptr;
     // Dodge: the event cameras' packets — [0] alone for the vehicle's mono camera, [0] and [1] for
     // its vertical stereo rig (top, bottom) — and observers of the detections and the avoidance.
     std::array<Channel<msg::EventPacket>*, EventDetectorTask::kMaxCameras> event_packets{};

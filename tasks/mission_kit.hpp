@@ -22,6 +22,7 @@ struct MissionNeeds {
   bool tag_detector = false;  // down-camera frames → tag detector → mission (F.2.2)
   bool rangefinder = false;   // range samples → mission
   bool gap_detector = false;  // forward-camera frames → gap detector → EKF (A.3.1)
+  bool gap_sightings = false;  // forward-camera frames → gap detector (measuring the size) → mission (E.4.4)
   bool event_detector = false;  // event packets → asynchronous event detector (D.3.1)
   bool external_obstacles = false;  // obstacle detections bound from outside (Bindings::obstacle_detections)
   bool avoidance = false;       // the detections → obstacle avoidance → rate loop (D.3.2, the Dodge overlay)

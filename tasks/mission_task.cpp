@@ -11,12 +11,15 @@ namespace swiftlet::tasks {
 
 void MissionTask::step(const Tick& tick) {
   estimate_in_.pop_latest(estimate_);
-  size_t n_det = 0, n_range = 0, n_avoid = 0;
+  size_t n_det = 0, n_range = 0, n_avoid = 0, n_gaps = 0;
   if (sensors_.detections != nullptr) {
     while (n_det < kMaxPerStep && sensors_.detections->pop(detections_[n_det])) ++n_det;
   }
   if (sensors_.range != nullptr) {
     while (n_range < kMaxPerStep && sensors_.range->pop(ranges_[n_range])) ++n_range;
+  }
+  if (sensors_.gaps != nullptr) {
+    while (n_gaps < kMaxPerStep && sensors_.gaps->pop(gaps_[n_gaps])) ++n_gaps;
   }
   if (sensors_.avoidance != nullptr) {
     msg::AvoidanceStatus a;
@@ -31,7 +34,8 @@ void MissionTask::step(const Tick& tick) {
   const mission::Mission::Output o = mission_.step({.estimate = estimate_,
                                                     .detections = {detections_.data(), n_det},
                                                     .ranges = {ranges_.data(), n_range},
-                                                    .avoidance = {avoidance_.data(), n_avoid}},
+                                                    .avoidance = {avoidance_.data(), n_avoid},
+                                                    .gaps = {gaps_.data(), n_gaps}},
                                                    tick.now_ns);
   if (const mission::SpeedGovernor* g = mission_.speed_governor()) {
     // The governor's input and output, as counter tracks beside the pipeline's flows.

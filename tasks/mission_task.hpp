@@ -2,7 +2,7 @@
 // mission, 50 Hz: the state machine of the configured mission (mission::Mission) on the newest
 // estimate; publishes the reference segment to follow and the mode. Transitions are logged.
 // Optional inputs (landing: target detections and rangefinder samples; dodge: the avoidance's
-// status), all handed in order to the mission's step.
+// status; fold_gap: gap sightings), all handed in order to the mission's step.
 #pragma once
 #include <array>
 #include <vector>
@@ -34,6 +34,7 @@ class MissionTask final : public Task {
     Channel<msg::TargetDetection>* detections = nullptr;
     Channel<msg::RangeSample>* range = nullptr;
     Channel<msg::AvoidanceStatus>* avoidance = nullptr;
+    Channel<msg::GapSighting>* gaps = nullptr;
   };
   MissionTask(mission::Mission& mission, Channel<msg::StateEstimate>& estimate, Outputs out, SensorInputs sensors)
       : mission_(mission), estimate_in_(estimate), reference_out_(std::move(out.reference)),
@@ -65,6 +66,7 @@ class MissionTask final : public Task {
   static constexpr size_t kMaxPerStep = 32;
   std::array<msg::TargetDetection, kMaxPerStep> detections_;
   std::array<msg::RangeSample, kMaxPerStep> ranges_;
+  std::array<msg::GapSighting, kMaxPerStep> gaps_;
   // The avoidance reports ~1 kHz: only the newest few matter; older ones are drained unseen.
   std::array<msg::AvoidanceStatus, kMaxPerStep> avoidance_;
 };

@@ -1,10 +1,13 @@
 # `swiftlet sim fold_gap --config config/validation/fold_gap_ceiling.yaml`: the issue's second
 # gap, a square hole 30 cm wide in a ceiling 2.5 m up, smaller than every morphology's footprint
 # but O's (23.5 cm): the mission climbs through it folded to O, moves clear of the frame and lands.
-# --set fold_gap.force_morphology=X is the baseline that must hit the frame.
+# --set fold_gap.force_morphology=X is the baseline that must hit the frame. The hole is above the
+# vehicle, where neither of its cameras looks: the configured gap is flown (oracle).
 mission: fold_gap
 vehicle_file: foldable_580g
 duration_s: 60.0
+perception:
+  mode: oracle
 fold_gap:
   takeoff_height_m: 1.0
   approach_distance_m: 1.5

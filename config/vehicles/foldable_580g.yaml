@@ -47,6 +47,17 @@ camera:                   # looking down (`tour`'s pad detection); image top = v
   cy_px: 240.0
   p_BC_m: [0.0, 0.0, -0.03]
   tilt_down_deg: 90.0
+forward_camera:           # looking ahead (fold_gap's gap detection in camera mode)
+  # The Snapdragon Flight board's forward camera (E.4.1: it detected the vertical gap), as a
+  # 640x480 pinhole with a ~90° horizontal view; the gap's 10 cm band is 21 px wide from 1.5 m.
+  width_px: 640
+  height_px: 480
+  fx_px: 320.0
+  fy_px: 320.0
+  cx_px: 319.5
+  cy_px: 239.5
+  p_BC_m: [0.05, 0.0, 0.0]
+  tilt_down_deg: 0.0
 imu:                      # its IMU: noise densities (the simulator samples them)
   sigma_acc_noise: 0.02   # m/s²/√Hz
   sigma_gyro_noise: 0.002 # rad/s/√Hz

@@ -64,6 +64,9 @@ struct VehicleDescription {
   double overlap_loss_rotor = 0.0;
   double overlap_loss_body = 0.0;
   CameraDescription camera;       // the navigation camera
+  // A second, forward camera for the foldable's gap detection (fold_gap in camera mode; the
+  // Snapdragon board's forward camera, E.4.1) when `camera` looks down; unused elsewhere.
+  CameraDescription forward_camera;
   EventCameraRig event_camera;    // App. D's event cameras (mono, stereo pair); unused elsewhere
   ImuNoise imu;                   // the IMU's noise (the simulator samples it; an estimator may use it)
   PoseSensorSpec pose_sensor;     // the VIO-like pose source: rate, latency, noise
@@ -124,6 +127,7 @@ struct VehicleDescription {
     v.num("overlap_loss_body", overlap_loss_body, 0.0, 2.0,
           "thrust loss of a propeller per fraction of its disk over the central body (E.4.2)");
     v.section("camera", camera);
+    v.section("forward_camera", forward_camera);
     v.section("event_camera", event_camera);
     v.section("imu", imu);
     v.section("pose_sensor", pose_sensor);

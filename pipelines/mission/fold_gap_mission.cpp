@@ -11,20 +11,57 @@
 namespace swiftlet::mission {
 
 FoldGapMission::FoldGapMission(const FoldGapMissionParams& params, const msg::GapDescription& gap,
-                               const msg::VehicleDescription& vehicle, const std::array<double, 4>* forced, End end)
-    : params_(params), gap_(gap), vehicle_(vehicle), forced_(forced != nullptr), end_(end),
+                               const msg::VehicleDescription& vehicle, const std::array<double, 4>* forced, End end,
+                               Gap source)
+    : params_(params), gap_(gap), vehicle_(vehicle), forced_(forced != nullptr), end_(end), source_(source),
       land_({.land_time_s = params.land_time_s}), target_(vehicle.theta_rad) {
   if (forced != nullptr) forced_rad_ = *forced;
+  est_.center_W = gap.center_W;
+  est_.R_WG = gap.R_WG();
+  est_.width_m = gap.width_m;
+  est_.height_m = gap.height_m;
+}
+
+// A sighting at the approach point (camera mode). The detector's G is defined up to the pattern's
+// symmetries: the normal is taken pointing away from the vehicle (as it reports it) and the long
+// axis on the side of the first sighting's.
+void FoldGapMission::add_sighting(const msg::GapSighting& s) {
+  const Eigen::Matrix3d R = s.q_WG.toRotationMatrix();
+  Eigen::Vector3d n = R.col(2), x = R.col(0);
+  if (n.dot(s.center_W - approach_W_) < 0.0) n = -n;
+  if (n_sightings_ > 0 && x.dot(sum_long_) < 0.0) x = -x;
+  sum_center_ += s.center_W;
+  sum_normal_ += n;
+  sum_long_ += x;
+  sum_width_ += s.width_m;
+  sum_height_ += s.height_m;
+  ++n_sightings_;
+}
+
+// The measured gap replaces the configured one; false if too few sightings.
+bool FoldGapMission::finish_sightings() {
+  est_.sightings = n_sightings_;
+  if (n_sightings_ < params_.min_sightings) return false;
+  const double n = n_sightings_;
+  const Eigen::Vector3d z = sum_normal_.normalized();
+  const Eigen::Vector3d x = (sum_long_ - sum_long_.dot(z) * z).normalized();
+  est_.center_W = sum_center_ / n;
+  est_.R_WG.col(0) = x;
+  est_.R_WG.col(1) = z.cross(x);
+  est_.R_WG.col(2) = z;
+  est_.width_m = sum_width_ / n;
+  est_.height_m = sum_height_ / n;
+  return true;
 }
 
 // The passage: along the gap's normal, from the side the vehicle starts on; heading along it
 // when the normal is horizontal (a window), kept when it is vertical (a hole in a ceiling).
 void FoldGapMission::plan(const Eigen::Vector3d& start_W) {
-  const Eigen::Matrix3d R_WG = gap_.R_WG();
+  const Eigen::Matrix3d& R_WG = est_.R_WG;
   Eigen::Vector3d n = R_WG.col(2);
-  if (n.dot(gap_.center_W - start_W) < 0.0) n = -n;
-  approach_W_ = gap_.center_W - params_.approach_distance_m * n;
-  exit_W_ = gap_.center_W + params_.exit_distance_m * n;
+  if (n.dot(est_.center_W - start_W) < 0.0) n = -n;
+  approach_W_ = est_.center_W - params_.approach_distance_m * n;
+  exit_W_ = est_.center_W + params_.exit_distance_m * n;
   const bool window = std::abs(n.z()) < 0.7;
   if (window) yaw_ = std::atan2(n.y(), n.x());
   // Landing spot: below the exit point for a window, beyond the frame's border for a ceiling.
@@ -33,7 +70,7 @@ void FoldGapMission::plan(const Eigen::Vector3d& start_W) {
     Eigen::Vector3d side = R_WG.col(0);
     side.z() = 0.0;
     side = side.norm() > 1e-6 ? side.normalized() : Eigen::Vector3d::UnitX();
-    clear_W_ += (0.5 * gap_.width_m + gap_.frame_border_m + params_.clear_m) * side;
+    clear_W_ += (0.5 * est_.width_m + gap_.frame_border_m + params_.clear_m) * side;
   }
 }
 
@@ -64,9 +101,24 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
       }
       break;
     case msg::MissionMode::GapApproach:
+      if (source_ == Gap::Sighted && t_mode >= params_.approach_time_s) {
+        for (const msg::GapSighting& s : in.gaps) add_sighting(s);
+      }
       if (t_mode >= params_.approach_time_s + params_.settle_s) {
+        const Eigen::Vector3d here = approach_W_;
+        const double yaw_here = yaw_;
+        if (source_ == Gap::Sighted) {
+          if (!finish_sightings()) {  // not seen: do not try
+            choice_ = {};
+            gap_unseen_ = true;
+            ref_ = land_.begin(approach_W_, start_W_.z(), yaw_, t_ns);
+            clock_.enter(msg::MissionMode::Land, t_ns);
+            break;
+          }
+          plan(here);  // through the measured gap
+        }
         // At the approach point the gap is in view: what fits it, with the heading it is passed at.
-        const control::GapOpening opening{gap_.width_m, gap_.height_m, gap_.R_WG()};
+        const control::GapOpening opening{est_.width_m, est_.height_m, est_.R_WG};
         const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         choice_ = control::select_morphology(vehicle_, vehicle_.theta_rad, opening, R_WB, params_.selection);
         if (forced_) {
@@ -78,7 +130,12 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
           break;
         }
         target_ = choice_.theta_rad;
-        ref_ = hold_segment(approach_W_, yaw_, t_ns, true);
+        // Onto the measured gap's normal while folding (oracle: already there).
+        planning::AxisState3 from, to;
+        from.p = here;
+        to.p = approach_W_;
+        ref_ = min_jerk_segment(from, to, params_.transition_s, yaw_here, unwrap_near(yaw_here, yaw_), t_ns);
+        yaw_ = unwrap_near(yaw_here, yaw_);
         clock_.enter(msg::MissionMode::Fold, t_ns);
       }
       break;

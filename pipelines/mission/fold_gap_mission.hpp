@@ -5,7 +5,12 @@
 // through at traverse_speed_mps, unfold on the other side, move clear of the frame and land.
 // Modes: Takeoff → GapApproach → Fold → GapTraverse → Hover → Unfold → Hover → Land → Landed.
 // As a leg of a longer mission (`tour`) it ends hovering at the landing spot instead (End::Hover):
-// done there, for the next leg to take over. The gap is the configuration's (`gap.*`).
+// done there, for the next leg to take over.
+// The gap: oracle, the configuration's (`gap.*`); camera (perception.mode=camera), what the forward
+// camera measures from the approach point (msg::GapSighting: the gap detector with measure_size)
+// while the vehicle settles there — the centre, normal and long axis averaged, and the size —
+// with the configuration's gap only as where to look. The passage is planned through the measured
+// gap (the approach point moves to its normal while the arms fold); no sightings: no passage.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -33,6 +38,7 @@ struct FoldGapMissionParams {
   double transition_s = 3.0;         // fold and unfold
   double clear_m = 0.6;              // beyond the frame before landing (gaps in a ceiling)
   double land_time_s = 3.0;
+  int min_sightings = 10;            // camera mode: gap sightings needed at the approach point
   std::string force_morphology;      // X, H, O, T or "a1,a2,a3,a4": no selection (the baseline)
   control::MorphologySelectionParams selection;
 
@@ -48,6 +54,7 @@ struct FoldGapMissionParams {
     v.num("transition_s", transition_s, 0.5, 60.0, "time allowed for the fold and the unfold, s");
     v.num("clear_m", clear_m, 0.0, 50.0, "distance kept from a horizontal gap's frame before landing, m");
     v.num("land_time_s", land_time_s, 0.5, 60.0, "descent time to the approach height, s");
+    v.num("min_sightings", min_sightings, 1, 10000, "camera mode: gap sightings needed at the approach point");
     v.text("force_morphology", force_morphology, "fly the gap in this morphology instead of choosing (X, H, O, T or angles)");
     v.section("selection", selection);
   }
@@ -56,9 +63,20 @@ struct FoldGapMissionParams {
 class FoldGapMission final : public Mission {
  public:
   enum class End { Land, Hover };  // after the gap: land, or hold (done) for the next leg
+  enum class Gap { Known, Sighted };  // the configuration's gap, or the forward camera's
   // `forced`: force_morphology resolved (nullptr: choose).
   FoldGapMission(const FoldGapMissionParams& params, const msg::GapDescription& gap, const msg::VehicleDescription& vehicle,
-                 const std::array<double, 4>* forced, End end = End::Land);
+                 const std::array<double, 4>* forced, End end = End::Land, Gap source = Gap::Known);
+  // What the passage is planned through: the configuration's gap, or the measured one.
+  struct GapEstimate {
+    Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_WG = Eigen::Matrix3d::Identity();
+    double width_m = 0.0, height_m = 0.0;
+    int sightings = 0;  // averaged (camera mode)
+  };
+  const GapEstimate& gap_estimate() const { return est_; }
+  // Camera mode: too few sightings at the approach point, so no passage was tried.
+  bool gap_unseen() const { return gap_unseen_; }
   Output step(const Inputs& in, int64_t t_ns) override;
   // The choice made at the approach point (found = false before, or if nothing fits).
   const control::MorphologyChoice& choice() const { return choice_; }
@@ -69,12 +87,21 @@ class FoldGapMission final : public Mission {
 
  private:
   void plan(const Eigen::Vector3d& start_W);
+  void add_sighting(const msg::GapSighting& s);
+  bool finish_sightings();
 
   FoldGapMissionParams params_;
   msg::GapDescription gap_;
   msg::VehicleDescription vehicle_;
   bool forced_ = false;
   End end_ = End::Land;
+  Gap source_ = Gap::Known;
+  GapEstimate est_;
+  Eigen::Vector3d sum_center_ = Eigen::Vector3d::Zero(), sum_normal_ = Eigen::Vector3d::Zero(),
+                  sum_long_ = Eigen::Vector3d::Zero();
+  double sum_width_ = 0.0, sum_height_ = 0.0;
+  int n_sightings_ = 0;
+  bool gap_unseen_ = false;
   std::array<double, 4> forced_rad_{};
   ModeClock clock_;
   IdleGate idle_;

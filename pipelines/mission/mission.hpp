@@ -9,6 +9,7 @@
 #include <span>
 
 #include "core/msg/avoidance_status.hpp"
+#include "core/msg/gap_sighting.hpp"
 #include "core/msg/mission_status.hpp"
 #include "core/msg/range_sample.hpp"
 #include "core/msg/target_detection.hpp"
@@ -33,12 +34,13 @@ class Mission {
   };
   // Everything a step sees, as one value: the newest estimate and what the mission's sensors
   // delivered since the last step, oldest first (landing: pad detections, rangefinder; dodge:
-  // the avoidance's status updates).
+  // the avoidance's status updates; fold_gap: the gap seen by the forward camera).
   struct Inputs {
     const msg::StateEstimate& estimate;
     std::span<const msg::TargetDetection> detections = {};
     std::span<const msg::RangeSample> ranges = {};
     std::span<const msg::AvoidanceStatus> avoidance = {};
+    std::span<const msg::GapSighting> gaps = {};
   };
   virtual ~Mission() = default;
   virtual Output step(const Inputs& in, int64_t t_ns) = 0;

@@ -2,7 +2,15 @@
 // Worlds of `fold_hover`, `fold_circle` and `fold_gap`: an empty room (with the gap's frame for
 // fold_gap); the scorers watch the mission's arm targets and score each morphology's hold (Table
 // E.1), the circle flown while folding, or the passage through the gap at the arms' true angles.
+// fold_gap in camera mode also renders the textured ground and the frame's pattern in the
+// vehicle's forward camera at perception.camera_rate_hz, into the gap detector's frame pool.
 #include <stdexcept>
+
+#include "core/frame_pool.hpp"
+#include "sim/render/camera_renderer.hpp"
+#include "sim/render/gap_pattern.hpp"
+#include "sim/render/surfaces.hpp"
+#include "sim/sim_gap_camera_task.hpp"
 
 #include "sim/missions/sim_kit.hpp"
 #include "pipelines/mission/fold_circle_mission.hpp"
@@ -56,19 +64,43 @@ class FoldCircleWorld final : public FoldWorld {
 
 class FoldGapWorld final : public MissionWorld {
  public:
-  explicit FoldGapWorld(const SimConfig& cfg) : cfg_(cfg) {}
+  FoldGapWorld(const SimConfig& cfg, uint64_t seed)
+      : cfg_(cfg), seed_(seed), camera_mode_(cfg.flight.perception.mode == tasks::PerceptionParams::Mode::Camera),
+        gap_(cfg.gap_truth.applied_to(cfg.flight.gap)) {}
+  bool needs_truth() const override { return camera_mode_; }
+  void bind(WorldContext& ctx) override {
+    if (!camera_mode_) return;
+    const auto& camera = cfg_.vehicle().forward_camera;
+    sim::add_ground(scene_, cfg_.ground);
+    sim::add_gap_frame(scene_, gap_);
+    camera_ = std::make_unique<CameraRenderer>(camera, cfg_.render, stream_seed(seed_, 3));
+    frames_ = std::make_unique<FramePool>(camera.width_px, camera.height_px);
+    camera_task_ = std::make_unique<SimGapCameraTask>(scene_, *camera_, *ctx.truth_sensors, *frames_,
+                                                      cfg_.flight.perception.camera_rate_hz);
+    ctx.bindings.frames = frames_.get();
+  }
+  void add_to(RuntimeBase& runtime) override {
+    if (camera_task_) runtime.add(*camera_task_);
+  }
   std::unique_ptr<ScorerTask> make_scorer(ScorerContext& ctx) override {
     const auto* mission = dynamic_cast<const mission::FoldGapMission*>(&ctx.flight.mission_logic());
     if (mission == nullptr || ctx.plant == nullptr) throw std::logic_error("fold_gap world without its mission or plant");
-    return std::make_unique<FoldGapScorerTask>(FoldGapScorerTask::Inputs{ctx.truth, ctx.status}, cfg_.flight.gap,
+    return std::make_unique<FoldGapScorerTask>(FoldGapScorerTask::Inputs{ctx.truth, ctx.status}, gap_,
                                                cfg_.vehicle(), *ctx.plant, *mission, s_to_ns(cfg_.duration_s), ctx.stop,
                                                &ctx.flight.rate_loop());
   }
   bool observes_reference() const override { return false; }
-  nlohmann::json scene() const override { return gap_scene(cfg_.flight.gap); }
+  nlohmann::json scene() const override { return gap_scene(gap_); }
 
  private:
   const SimConfig& cfg_;
+  uint64_t seed_;
+  bool camera_mode_;
+  msg::GapDescription gap_;  // the world's: gap.* moved by gap_truth.*
+  Scene scene_;
+  std::unique_ptr<CameraRenderer> camera_;
+  std::unique_ptr<FramePool> frames_;
+  std::unique_ptr<SimGapCameraTask> camera_task_;
 };
 
 }  // namespace
@@ -85,10 +117,11 @@ const SimKit fold_circle{"fold_circle", [](SimConfig& cfg, uint64_t) -> std::uni
                          },
                          &FoldCircleScorerTask::metric_docs};
 extern const SimKit fold_gap;
-const SimKit fold_gap{"fold_gap", [](SimConfig& cfg, uint64_t) -> std::unique_ptr<MissionWorld> {
-                        return std::make_unique<FoldGapWorld>(cfg);
+constexpr const char* kFoldGapSections[] = {"ground", "render", "gap_truth"};
+const SimKit fold_gap{"fold_gap", [](SimConfig& cfg, uint64_t seed) -> std::unique_ptr<MissionWorld> {
+                        return std::make_unique<FoldGapWorld>(cfg, seed);
                       },
-                      &FoldGapScorerTask::metric_docs};
+                      &FoldGapScorerTask::metric_docs, kFoldGapSections};
 }  // namespace kits
 
 }  // namespace swiftlet::sim

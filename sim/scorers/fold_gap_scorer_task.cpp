@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/scorers/fold_gap_scorer_task.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "pipelines/control/vehicle_extents.hpp"
@@ -23,7 +25,11 @@ std::string FoldGapScorerTask::failure_reason() const {
   if (success()) return "";
   if (monitor_.collided()) return "collided with the gap frame";
   if (!end_.failure_reason.empty()) return end_.failure_reason;
-  if (!monitor_.passed()) return mission_.choice().found ? "did not pass the gap" : "no morphology fits the gap";
+  if (!monitor_.passed()) {
+    if (mission_.choice().found) return "did not pass the gap";
+    return mission_.gap_unseen() ? "the forward camera saw the gap fewer than fold_gap.min_sightings times"
+                                 : "no morphology fits the gap";
+  }
   return "did not land";
 }
 
@@ -37,6 +43,11 @@ MetricDocs FoldGapScorerTask::metric_docs() {
       {"min_clearance_m", "m", "smallest distance of a crossing extent point to the opening's edge (< 0: hit)", ""},
       {"gap_width_m", "m", "the opening's long side", ""},
       {"gap_height_m", "m", "the opening's short side", ""},
+      {"gap_sightings", "", "camera mode: gap detections averaged at the approach point (0 in oracle mode)", ""},
+      {"measured_width_m", "m", "the opening's long side the passage was planned for (oracle: the configured)", ""},
+      {"measured_height_m", "m", "its short side", ""},
+      {"measured_center_err_m", "m", "distance of the planned-for centre from the true one", ""},
+      {"measured_normal_err_deg", "deg", "angle between the planned-for normal and the true one", ""},
       {"morph_steps", "", "transition steps at which the rate loop re-solved model, gains and allocation (E.3.2)", ""},
       {"landed", "", "done on the ground (Landed)", ""},
       {"crashed", "", "upside down or below the ground", ""},
@@ -46,6 +57,7 @@ MetricDocs FoldGapScorerTask::metric_docs() {
 
 nlohmann::ordered_json FoldGapScorerTask::metrics() const {
   const control::MorphologyChoice& c = mission_.choice();
+  const mission::FoldGapMission::GapEstimate& e = mission_.gap_estimate();
   nlohmann::ordered_json deg = nlohmann::ordered_json::array();
   for (double t : c.theta_rad) deg.push_back(t * 180.0 / std::numbers::pi);
   return {{"morphology_chosen", c.name.empty() ? "none" : c.name},
@@ -56,6 +68,12 @@ nlohmann::ordered_json FoldGapScorerTask::metrics() const {
           {"min_clearance_m", monitor_.passed() || monitor_.collided() ? monitor_.min_clearance_m() : 0.0},
           {"gap_width_m", gap_.width_m},
           {"gap_height_m", gap_.height_m},
+          {"gap_sightings", e.sightings},
+          {"measured_width_m", e.width_m},
+          {"measured_height_m", e.height_m},
+          {"measured_center_err_m", (e.center_W - gap_.center_W).norm()},
+          {"measured_normal_err_deg",
+           std::acos(std::min(1.0, std::abs(e.R_WG.col(2).dot(gap_.R_WG().col(2))))) * 180.0 / std::numbers::pi},
           {"morph_steps", rate_loop_ != nullptr ? rate_loop_->morph_steps() : 0},
           {"landed", landed_},
           {"crashed", end_.crashed}};

@@ -152,7 +152,7 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   if (streams.imu.empty()) return bad_input(log_path + ": no /imu messages to replay");
   // What the mission's flight graph reads beyond IMU and pose must be in the log.
   const tasks::MissionNeeds needs = cfg.kit->needs != nullptr ? cfg.kit->needs(cfg) : tasks::MissionNeeds{};
-  const bool camera = needs.tag_detector || needs.gap_detector;
+  const bool camera = needs.tag_detector || needs.gap_detector || needs.gap_sightings;
   if (camera && streams.frames.empty()) {
     return bad_input(log_path + ": mission '" + cfg.mission + "' needs the camera's frames, and the log has no /camera");
   }
@@ -179,7 +179,7 @@ int run_replay(const std::string& log_path, const std::string& out_dir, const st
   drivers::ChannelPoseSource pose_source(pose_ch);
   drivers::ChannelRangeSource range_source(range_ch);
   std::unique_ptr<FramePool> frames;
-  if (camera) frames = std::make_unique<FramePool>(cfg.vehicle.camera.width_px, cfg.vehicle.camera.height_px);
+  if (camera) frames = std::make_unique<FramePool>(cfg.frames_camera().width_px, cfg.frames_camera().height_px);
   DiscardMotors motors;
   DiscardServos servos;
   tasks::ReplaySourceTask source(std::move(streams),

@@ -100,8 +100,9 @@ TEST(FoldCircleMission, FoldsThroughEveryMorphologyWithoutLeavingTheCircle) {
   }
 }
 
-// E.4.4's gap squeeze with automatic selection: a window narrower than X passes in H, a ceiling
-// hole in O; forced to stay in X the vehicle hits the frame of either.
+// E.4.4's gap squeeze with automatic selection: a window narrower than X passes in H (measured by
+// the forward camera), a ceiling hole in O (configured); forced to stay in X the vehicle hits the
+// frame of either.
 TEST(FoldGapMission, ChoosesTheMorphologyThatFitsAndPassesWhereXCollides) {
   const std::string ceiling = "--config " + std::string(SWIFTLET_SOURCE_DIR) + "/config/validation/fold_gap_ceiling.yaml ";
   for (const auto& [config, expected] : {std::pair{std::string(), "H"}, std::pair{ceiling, "O"}}) {
@@ -121,6 +122,30 @@ TEST(FoldGapMission, ChoosesTheMorphologyThatFitsAndPassesWhereXCollides) {
     EXPECT_TRUE(mx["collided"].get<bool>()) << expected;
     EXPECT_LT(mx["min_clearance_m"].get<double>(), 0.0);
   }
+}
+
+// Camera mode: the forward camera measures the gap (position, orientation, size) and the
+// mission plans through what it measured. Where the configuration misplaces and misjudges the
+// gap (config/validation/fold_gap_prior.yaml: told 50 cm wide, X would fit; it is 30 cm, 18 cm
+// off), the measured gap is flown in H; trusting the configuration (oracle) stays in X and hits.
+TEST(FoldGapMission, FliesTheGapItMeasuresNotTheOneItIsTold) {
+  const std::string prior = "--config " + std::string(SWIFTLET_SOURCE_DIR) + "/config/validation/fold_gap_prior.yaml ";
+  const auto dir = fresh_dir("fold_gap_prior");
+  const RunResult r = run_swiftlet("sim fold_gap --seed 4 " + prior + "--out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = read_summary(dir)["metrics"];
+  EXPECT_EQ(m["morphology_chosen"], "H");
+  EXPECT_GT(m["gap_sightings"].get<int>(), 20);
+  EXPECT_NEAR(m["measured_height_m"].get<double>(), 0.30, 0.01);
+  EXPECT_NEAR(m["measured_width_m"].get<double>(), 0.80, 0.01);
+  EXPECT_LT(m["measured_center_err_m"].get<double>(), 0.02);
+  EXPECT_TRUE(m["passed"].get<bool>());
+  EXPECT_FALSE(m["collided"].get<bool>());
+  const auto oracle = fresh_dir("fold_gap_prior_oracle");
+  EXPECT_EQ(run_swiftlet("sim fold_gap --seed 4 " + prior + "--set perception.mode=oracle --out " + oracle.string()).exit_code, 1);
+  const auto mo = read_summary(oracle)["metrics"];
+  EXPECT_EQ(mo["morphology_chosen"], "current");
+  EXPECT_TRUE(mo["collided"].get<bool>());
 }
 
 TEST(Morphology, AnyMissionStartsInTheMorphologySet) {
