@@ -62,7 +62,10 @@ bool FlightConfig::resolve_morphology(std::string& error) {
 
 const msg::CameraDescription& FlightConfig::frames_camera() const {
   const bool sightings = kit != nullptr && kit->needs != nullptr && kit->needs(*this).gap_sightings;
-  return sightings ? vehicle.forward_camera : vehicle.camera;
+  if (!sightings) return vehicle.camera;
+  // A vertical gap is seen ahead, a horizontal one below (E.4.1: the foldable's forward camera
+  // for the vertical gap, its down camera for the horizontal one).
+  return std::abs(gap.R_WG().col(2).z()) > 0.7 ? vehicle.camera : vehicle.forward_camera;
 }
 
 control::PositionControllerParams FlightConfig::position_controller_for_vehicle() const {

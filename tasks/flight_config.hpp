@@ -126,8 +126,9 @@ struct FlightConfig {
   // (c_max_frac of its full thrust), drag feed-forward, the MPC's camera (B.4).
   control::PositionControllerParams position_controller_for_vehicle() const;
   control::pampc::PampcRtiParams mpc_for_vehicle() const;
-  // The camera whose frames the mission's detector reads (and the log records): the vehicle's
-  // forward_camera for gap sightings (fold_gap in camera mode), else its camera.
+  // The camera whose frames the mission's detector reads (and the log records): for gap sightings
+  // (fold_gap in camera mode) the vehicle's forward_camera for a vertical gap and its (down)
+  // camera for a horizontal one; else its camera.
   const msg::CameraDescription& frames_camera() const;
   // Whether the mission reads this optional section (MissionKit::sections).
   bool reads(const char* section) const;

@@ -126,10 +126,10 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     // The gap's size is what is looked for: only the pattern's margin and band are taken as known.
     perception::GapDetectorParams measuring = cfg.gap_detector;
     measuring.measure_size = true;
-    gap_detector_ = std::make_unique<perception::GapDetector>(measuring, cfg.vehicle.forward_camera, cfg.gap);
+    gap_detector_ = std::make_unique<perception::GapDetector>(measuring, cfg.frames_camera(), cfg.gap);
     std::vector<Channel<msg::GapSighting>*> out{gap_mission};
     if (b.gap_sighting_observer != nullptr) out.push_back(b.gap_sighting_observer);
-    gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.forward_camera, cfg.gap,
+    gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.frames_camera(), cfg.gap,
                                                   *b.frames, std::vector<Channel<msg::PoseMeasurement>*>{},
                                                   GapDetectorTask::Sightings{est_gap, std::move(out)});
   }

@@ -59,10 +59,15 @@ bool FoldGapMission::finish_sightings() {
 void FoldGapMission::plan(const Eigen::Vector3d& start_W) {
   const Eigen::Matrix3d& R_WG = est_.R_WG;
   Eigen::Vector3d n = R_WG.col(2);
-  if (n.dot(est_.center_W - start_W) < 0.0) n = -n;
+  const bool horizontal = std::abs(n.z()) >= 0.7;
+  if (horizontal && params_.from_above) {
+    if (n.z() > 0.0) n = -n;
+  } else if (n.dot(est_.center_W - start_W) < 0.0) {
+    n = -n;
+  }
   approach_W_ = est_.center_W - params_.approach_distance_m * n;
   exit_W_ = est_.center_W + params_.exit_distance_m * n;
-  const bool window = std::abs(n.z()) < 0.7;
+  const bool window = !horizontal;
   if (window) yaw_ = std::atan2(n.y(), n.x());
   // Landing spot: below the exit point for a window, beyond the frame's border for a ceiling.
   clear_W_ = exit_W_;
@@ -72,6 +77,14 @@ void FoldGapMission::plan(const Eigen::Vector3d& start_W) {
     side = side.norm() > 1e-6 ? side.normalized() : Eigen::Vector3d::UnitX();
     clear_W_ += (0.5 * est_.width_m + gap_.frame_border_m + params_.clear_m) * side;
   }
+}
+
+// Back to above the start and land there (below the approach point may be the gap's frame).
+void FoldGapMission::give_up(int64_t t_ns) {
+  clear_W_ = start_W_ + Eigen::Vector3d(0, 0, params_.takeoff_height_m);
+  ref_ = min_jerk_segment(approach_W_, clear_W_, params_.approach_time_s, yaw_, t_ns);
+  phase_ = 1;  // Hover on the way to the landing spot
+  clock_.enter(msg::MissionMode::Hover, t_ns);
 }
 
 Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
@@ -111,8 +124,7 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
           if (!finish_sightings()) {  // not seen: do not try
             choice_ = {};
             gap_unseen_ = true;
-            ref_ = land_.begin(approach_W_, start_W_.z(), yaw_, t_ns);
-            clock_.enter(msg::MissionMode::Land, t_ns);
+            give_up(t_ns);
             break;
           }
           plan(here);  // through the measured gap
@@ -125,8 +137,7 @@ Mission::Output FoldGapMission::step(const Inputs& in, int64_t t_ns) {
           choice_ = {true, "forced", forced_rad_, control::gap_clearance_m(vehicle_, forced_rad_, opening, R_WB)};
         }
         if (!choice_.found) {  // nothing fits: do not try
-          ref_ = land_.begin(approach_W_, start_W_.z(), yaw_, t_ns);
-          clock_.enter(msg::MissionMode::Land, t_ns);
+          give_up(t_ns);
           break;
         }
         target_ = choice_.theta_rad;

@@ -36,7 +36,8 @@ struct FoldGapMissionParams {
   double traverse_speed_mps = 1.0;   // peak speed from approach to exit point (rest-to-rest min-jerk)
   double settle_s = 1.5;             // hover before folding and after passing
   double transition_s = 3.0;         // fold and unfold
-  double clear_m = 0.6;              // beyond the frame before landing (gaps in a ceiling)
+  double clear_m = 0.6;              // beyond the frame before landing (horizontal gaps)
+  bool from_above = false;           // a horizontal gap: pass it downwards (a hole in a floor)
   double land_time_s = 3.0;
   int min_sightings = 10;            // camera mode: gap sightings needed at the approach point
   std::string force_morphology;      // X, H, O, T or "a1,a2,a3,a4": no selection (the baseline)
@@ -53,6 +54,7 @@ struct FoldGapMissionParams {
     v.num("settle_s", settle_s, 0.0, 60.0, "hover before folding and after passing, s");
     v.num("transition_s", transition_s, 0.5, 60.0, "time allowed for the fold and the unfold, s");
     v.num("clear_m", clear_m, 0.0, 50.0, "distance kept from a horizontal gap's frame before landing, m");
+    v.flag("from_above", from_above, "pass a horizontal gap downwards, from above (else from the side the vehicle starts on)");
     v.num("land_time_s", land_time_s, 0.5, 60.0, "descent time to the approach height, s");
     v.num("min_sightings", min_sightings, 1, 10000, "camera mode: gap sightings needed at the approach point");
     v.text("force_morphology", force_morphology, "fly the gap in this morphology instead of choosing (X, H, O, T or angles)");
@@ -88,6 +90,7 @@ class FoldGapMission final : public Mission {
  private:
   void plan(const Eigen::Vector3d& start_W);
   void add_sighting(const msg::GapSighting& s);
+  void give_up(int64_t t_ns);
   bool finish_sightings();
 
   FoldGapMissionParams params_;

@@ -70,7 +70,7 @@ class FoldGapWorld final : public MissionWorld {
   bool needs_truth() const override { return camera_mode_; }
   void bind(WorldContext& ctx) override {
     if (!camera_mode_) return;
-    const auto& camera = cfg_.vehicle().forward_camera;
+    const auto& camera = cfg_.flight.frames_camera();
     sim::add_ground(scene_, cfg_.ground);
     sim::add_gap_frame(scene_, gap_);
     camera_ = std::make_unique<CameraRenderer>(camera, cfg_.render, stream_seed(seed_, 3));

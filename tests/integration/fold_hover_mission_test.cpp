@@ -101,11 +101,13 @@ TEST(FoldCircleMission, FoldsThroughEveryMorphologyWithoutLeavingTheCircle) {
 }
 
 // E.4.4's gap squeeze with automatic selection: a window narrower than X passes in H (measured by
-// the forward camera), a ceiling hole in O (configured); forced to stay in X the vehicle hits the
-// frame of either.
+// the forward camera), a hole in a ceiling in O (configured) and one in a floor in O (measured by
+// the down camera from above); forced to stay in X the vehicle hits every frame.
 TEST(FoldGapMission, ChoosesTheMorphologyThatFitsAndPassesWhereXCollides) {
   const std::string ceiling = "--config " + std::string(SWIFTLET_SOURCE_DIR) + "/config/validation/fold_gap_ceiling.yaml ";
-  for (const auto& [config, expected] : {std::pair{std::string(), "H"}, std::pair{ceiling, "O"}}) {
+  const std::string floor = "--config " + std::string(SWIFTLET_SOURCE_DIR) + "/config/validation/fold_gap_floor.yaml ";
+  for (const auto& [config, expected] :
+       {std::pair{std::string(), "H"}, std::pair{ceiling, "O"}, std::pair{floor, "O"}}) {
     const auto dir = fresh_dir("fold_gap");
     const RunResult r = run_swiftlet("sim fold_gap --seed 3 " + config + "--out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
