@@ -760,21 +760,14 @@ bool read_log(const std::string& path, LogContents& out, ReadError& error) {
   error = ReadError{};
   Bytes f;
   if (!load_file(path, f, error)) return false;
-  Dictionary dict;
-  const bool ok = scan(f, out, dict, error);
-  finish(dict, out);
-  return ok;
+  return read_log(f, out, error);
 }
 
 LogContents read_log_streaming(const std::string& path, ReadError& stopped_at) {
-  LogContents out;
   stopped_at = ReadError{};
   Bytes f;
-  if (!load_file(path, f, stopped_at)) return out;
-  Dictionary dict;
-  scan(f, out, dict, stopped_at);
-  finish(dict, out);
-  return out;
+  if (!load_file(path, f, stopped_at)) return LogContents{};
+  return read_log_streaming(f, stopped_at);
 }
 
 bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
@@ -782,6 +775,30 @@ bool read_log_indexed(const std::string& path, LogContents& out, ReadError& e) {
   e = ReadError{};
   Bytes f;
   if (!load_file(path, f, e)) return false;
+  return read_log_indexed(f, out, e);
+}
+
+bool read_log(const Bytes& f, LogContents& out, ReadError& error) {
+  out = LogContents{};
+  error = ReadError{};
+  Dictionary dict;
+  const bool ok = scan(f, out, dict, error);
+  finish(dict, out);
+  return ok;
+}
+
+LogContents read_log_streaming(const Bytes& f, ReadError& stopped_at) {
+  LogContents out;
+  stopped_at = ReadError{};
+  Dictionary dict;
+  scan(f, out, dict, stopped_at);
+  finish(dict, out);
+  return out;
+}
+
+bool read_log_indexed(const Bytes& f, LogContents& out, ReadError& e) {
+  out = LogContents{};
+  e = ReadError{};
   const size_t size = f.size();
   const size_t footer_size = kRecordPrefixSize + kFooterContentSize;
   auto magic_at = [&](size_t at) {

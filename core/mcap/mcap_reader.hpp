@@ -39,5 +39,9 @@ struct LogContents {
 bool read_log(const std::string& path, LogContents& out, ReadError& error);
 LogContents read_log_streaming(const std::string& path, ReadError& stopped_at);
 bool read_log_indexed(const std::string& path, LogContents& out, ReadError& error);
+// The same on a whole file's bytes in memory (what the fuzzer feeds; offsets are into `file`).
+bool read_log(const std::vector<uint8_t>& file, LogContents& out, ReadError& error);
+LogContents read_log_streaming(const std::vector<uint8_t>& file, ReadError& stopped_at);
+bool read_log_indexed(const std::vector<uint8_t>& file, LogContents& out, ReadError& error);
 
 }  // namespace swiftlet::mcap
