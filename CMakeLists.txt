@@ -12,6 +12,17 @@ option(SWIFTLET_BUILD_TESTS "Build tests and benchmarks" ON)
 # OFF: the onboard build — the flight graph and the run/replay/detect/report commands without
 # Simbody or the renderer.
 option(SWIFTLET_SIM "Build the simulator (Simbody plant, renderer, `swiftlet sim`)" ON)
+# The parsers' libFuzzer targets (tests/fuzz, `make fuzz`, preset `fuzz`): clang only. Every
+# library is then built with the fuzzer's coverage instrumentation and ASan+UBSan, so what a
+# target reaches in our code guides the fuzzer and any memory error or UB aborts the run.
+option(SWIFTLET_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
+if(SWIFTLET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SWIFTLET_FUZZ needs clang's libFuzzer (cmake --preset fuzz); the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_library(swiftlet_warnings INTERFACE)
 target_compile_options(swiftlet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
@@ -47,4 +58,6 @@ endif()
 if(SWIFTLET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(SWIFTLET_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

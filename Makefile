@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
+.PHONY: all deps configure build sim test flight-test fuzz bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
 
 all: build
 
@@ -34,6 +34,18 @@ flight-test: deps
 	cmake --preset flight
 	cmake --build build/flight -j$(JOBS)
 	cd build/flight && ctest --output-on-failure -j$(JOBS)
+
+# libFuzzer on the parsers (tests/fuzz; clang, from tools/install-deps-fuzz.sh): FUZZ_SECONDS of
+# fuzzing per target, one target at a time (issue 12: ten CPU-minutes each), FUZZ_TARGETS to pick
+# some (mavlink mcap events params teraranger arm_link tag_image). Fails on any crash, leak, UB
+# report or hang; they land in build/fuzz/artifacts/<target>/.
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?=
+fuzz: deps
+	@bash tools/install-deps-fuzz.sh
+	cmake --preset fuzz
+	cmake --build build/fuzz -j$(JOBS) --target $(if $(FUZZ_TARGETS),$(addprefix fuzz_,$(FUZZ_TARGETS)),fuzz_targets)
+	bash tests/fuzz/run_fuzz.sh build/fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: build
 	$(BUILD)/tests/swiftlet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -59,6 +59,10 @@ if(SWIFTLET_SIM)
            $<TARGET_FILE:swiftlet> ${PROJECT_SOURCE_DIR}/README.md --check)
 endif()
 
+# The parsers' fuzz targets: here each replays its committed corpus and regressions once, as
+# ctest fuzz_corpus_<name>, without libFuzzer (tests/fuzz; `make fuzz` fuzzes them with clang).
+add_subdirectory(fuzz)
+
 # The layers (tasks/ never includes sim/, ...), read off every #include line.
 add_test(NAME layers COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
 
