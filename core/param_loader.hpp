@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <algorithm>
 #include <type_traits>
 #include <vector>
@@ -36,6 +37,10 @@ struct ParamOrigins {
     return file;
   }
 };
+
+// Whether `text` is well-formed UTF-8 (the Unicode Standard's Table 3-7: no overlong forms, no
+// surrogates, nothing above U+10FFFF).
+bool is_utf8(std::string_view text);
 
 // What a Params struct's valid() hook reports to: report(key, what), key relative to the struct.
 using ParamReport = std::function<void(const std::string& key, const std::string& what)>;
@@ -85,6 +90,12 @@ class YamlParamReader {
     if (!v) return;
     if (!v.IsScalar()) {
       error(prefix_ + key, "expected a string, got " + show(v));
+      return;
+    }
+    // YAML is Unicode; yaml-cpp passes other bytes through, and the run's JSON (the recording's
+    // /config, summary.json) could not hold them.
+    if (!is_utf8(v.Scalar())) {
+      error(prefix_ + key, "expected UTF-8 text, got bytes that are not");
       return;
     }
     member = v.Scalar();

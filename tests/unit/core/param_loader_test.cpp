@@ -13,9 +13,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 namespace swiftlet {
@@ -271,6 +273,45 @@ ekf:
     EXPECT_EQ(hits, 1) << k << "\n" << joined(r.errors);
   }
   for (const auto& e : r.errors) EXPECT_EQ(e.rfind("f.yaml: ", 0), 0u) << e;
+}
+
+// Found by fuzzing (tests/fuzz/fuzz_params.cpp; the input is tests/fuzz/regressions/params/):
+// bytes that are not UTF-8 in a string value passed the loader, and the run then died at start-up
+// with nlohmann's "invalid UTF-8 byte" when its configuration went into the recording's JSON.
+TEST(ParamLoaderTest, TextThatIsNotUtf8IsAnErrorNamingTheKey) {
+  const Loaded r = load("name: tra\xFE\xFF\xFF" "ck\n");
+  ASSERT_EQ(r.errors.size(), 1u) << joined(r.errors);
+  EXPECT_EQ(r.errors[0], "f.yaml: key 'name': expected UTF-8 text, got bytes that are not");
+  EXPECT_EQ(r.p.name, "default");
+
+  const Loaded ok = load("name: \"Z\xC3\xBCrich \xE2\x9C\x93 \xF0\x9D\x84\x9E\"\n");
+  EXPECT_TRUE(ok.errors.empty()) << joined(ok.errors);
+  EXPECT_EQ(ok.p.name, "Z\xC3\xBCrich \xE2\x9C\x93 \xF0\x9D\x84\x9E");
+}
+
+// is_utf8 accepts exactly what the JSON writer accepts: each case agrees with nlohmann's dump().
+TEST(ParamLoaderTest, Utf8CheckAgreesWithTheJsonWriter) {
+  const std::vector<std::pair<std::string, bool>> cases = {
+      {"", true}, {"plain ascii", true}, {"\xC3\xBC", true}, {"\xEF\xBF\xBF", true}, {"\xF4\x8F\xBF\xBF", true},
+      {"\xC0\xAF", false},          // overlong '/'
+      {"\xE0\x80\xAF", false},      // overlong '/'
+      {"\xF0\x80\x80\xAF", false},  // overlong '/'
+      {"\xED\xA0\x80", false},      // a UTF-16 surrogate
+      {"\xF4\x90\x80\x80", false},  // above U+10FFFF
+      {"\xF5\x80\x80\x80", false}, {"\xFE", false}, {"\x80", false},
+      {"\xE2\x82", false},           // cut short
+      {"a\xC3", false},
+  };
+  for (const auto& [text, valid] : cases) {
+    EXPECT_EQ(is_utf8(text), valid) << testing::PrintToString(text);
+    bool dumps = true;
+    try {
+      (void)nlohmann::json(text).dump();
+    } catch (const nlohmann::json::exception&) {
+      dumps = false;
+    }
+    EXPECT_EQ(dumps, valid) << testing::PrintToString(text);
+  }
 }
 
 TEST(ParamLoaderTest, ApplyOverrideSetsNestedKeys) {
