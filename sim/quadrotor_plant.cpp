@@ -23,6 +23,11 @@ bool operator==(const T& a, const T& b) {
 }
 }  // namespace SimTK
 
+// Simbody 3.7's MultibodyGraphMaker.h (which this file does not use) declares std::vector members
+// of types it has only forward-declared; C++20's constexpr std::vector makes that ill-formed and
+// clang rejects it (simbody/simbody#766, fixed after 3.7). Its include guard keeps it out.
+#define SimTK_SIMMATH_MULTIBODY_GRAPH_MAKER_H_
+
 // Debian's libsimbody is built without NDEBUG, and some Simbody classes (CacheEntryInfo) have
 // members only when NDEBUG is unset: the headers must see the library's setting or the layouts
 // disagree and realizeTopology() crashes. Assertions in the rest of this file stay as configured.
