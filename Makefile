@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test onboard-aarch64 bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
+.PHONY: all deps configure build sim test flight-test onboard-aarch64 fuzz bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
 
 all: build
 
@@ -62,6 +62,18 @@ onboard-aarch64: deps
 	cd $(AARCH64_BUILD) && $(AARCH64_CTEST) -L '^unit$$' -E '$(AARCH64_EXCLUDE)'
 	cd $(AARCH64_BUILD) && $(AARCH64_CTEST) -R '^(Fixtures/ReplayFixture\..*|flight_build_links_no_simbody)$$'
 	bash tools/aarch64-report.sh $(AARCH64_BUILD) $(AARCH64_SYSROOT) | tee $(AARCH64_BUILD)/onboard-aarch64-report.txt
+
+# libFuzzer on the parsers (tests/fuzz; clang, from tools/install-deps-fuzz.sh): FUZZ_SECONDS of
+# fuzzing per target, one target at a time (issue 12: ten CPU-minutes each), FUZZ_TARGETS to pick
+# some (mavlink mcap events params teraranger arm_link tag_image). Fails on any crash, leak, UB
+# report or hang; they land in build/fuzz/artifacts/<target>/.
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?=
+fuzz: deps
+	@bash tools/install-deps-fuzz.sh
+	cmake --preset fuzz
+	cmake --build build/fuzz -j$(JOBS) --target $(if $(FUZZ_TARGETS),$(addprefix fuzz_,$(FUZZ_TARGETS)),fuzz_targets)
+	bash tests/fuzz/run_fuzz.sh build/fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: build
 	$(BUILD)/tests/swiftlet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
