@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test onboard-aarch64 fuzz bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
+.PHONY: all deps configure build sim test flight-test onboard-aarch64 fuzz check-sanitizers check-sanitizers-ci check-tsan bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
 
 all: build
 
@@ -40,18 +40,11 @@ flight-test: deps
 # does not run): its unit tests, the replay fixtures and the no-Simbody check run under
 # qemu-aarch64, then a report of the binary's size and libraries. See the README's "Cross-building
 # for a Jetson or Snapdragon (aarch64)". SWIFTLET_AARCH64_SYSROOT: another sysroot (e.g. the board's).
-# Not run under qemu, by name:
-# - Trace.RealtimeRuntimeWritesValidTrace (timing): an on-data task's stages are stamped at its
-#   slice's start, so a sample the source publishes while the filter is still draining its input
-#   gets a filter stamp older than the source's, and its flow starts at the filter. Natively the
-#   drain takes microseconds (0 failures in 50 runs); under qemu hundreds, and it fails in about
-#   70 % of runs.
 # Real time, run but sensitive to an overloaded host: Px4Link.ReachesOffboard* (a 1 kHz loop
 # against node's fake PX4; a 0.5 s stall is a lost link). TEST_TMPDIR keeps the tests' fixed-name
 # temporary files apart from other checkouts testing at the same time.
 AARCH64_BUILD   := build/flight-aarch64
 AARCH64_SYSROOT := $(or $(SWIFTLET_AARCH64_SYSROOT),$(CURDIR)/build/sysroot-aarch64)
-AARCH64_EXCLUDE := ^Trace\.RealtimeRuntimeWritesValidTrace$$
 AARCH64_CTEST   := TEST_TMPDIR=$(CURDIR)/$(AARCH64_BUILD)/tmp/ nice -n 10 ctest --output-on-failure -j$(JOBS)
 onboard-aarch64: export SWIFTLET_AARCH64_SYSROOT := $(SWIFTLET_AARCH64_SYSROOT)
 onboard-aarch64: deps
@@ -59,7 +52,7 @@ onboard-aarch64: deps
 	nice -n 10 cmake --preset flight-aarch64
 	nice -n 10 cmake --build $(AARCH64_BUILD) -j$(JOBS)
 	mkdir -p $(AARCH64_BUILD)/tmp
-	cd $(AARCH64_BUILD) && $(AARCH64_CTEST) -L '^unit$$' -E '$(AARCH64_EXCLUDE)'
+	cd $(AARCH64_BUILD) && $(AARCH64_CTEST) -L '^unit$$'
 	cd $(AARCH64_BUILD) && $(AARCH64_CTEST) -R '^(Fixtures/ReplayFixture\..*|flight_build_links_no_simbody)$$'
 	bash tools/aarch64-report.sh $(AARCH64_BUILD) $(AARCH64_SYSROOT) | tee $(AARCH64_BUILD)/onboard-aarch64-report.txt
 
@@ -74,6 +67,28 @@ fuzz: deps
 	cmake --preset fuzz
 	cmake --build build/fuzz -j$(JOBS) --target $(if $(FUZZ_TARGETS),$(addprefix fuzz_,$(FUZZ_TARGETS)),fuzz_targets)
 	bash tests/fuzz/run_fuzz.sh build/fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# Sanitizers (issue 12). ASan+UBSan (preset asan-ubsan) over every test: unit, lockstep missions,
+# replay — `PRESET=asan-ubsan make test` is the same run. TSan (preset tsan, the flight build's
+# core library only) over the tests that run threads: the executive's runtimes, channels,
+# wake-ups, the trace writer, the MCAP recorder. Any report fails the run (halt_on_error,
+# -fno-sanitize-recover). CI runs check-sanitizers-ci: the core library's tests under both.
+TSAN_TESTS := ChannelTest.*:LockstepRuntimeTest.*:RealtimeRuntimeTest.*:WakeupTest.*:Trace.*:TaskTest.*:DelayLine.*:FramePool.*:Mcap*
+SAN_ENV    := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+check-sanitizers: deps
+	cmake --preset asan-ubsan
+	cmake --build build/asan-ubsan -j$(JOBS)
+	cd build/asan-ubsan && $(SAN_ENV) ctest --output-on-failure -j$(JOBS)
+	$(MAKE) --no-print-directory check-tsan
+check-sanitizers-ci: deps
+	cmake --preset asan-ubsan
+	cmake --build build/asan-ubsan -j$(JOBS) --target test_core
+	$(SAN_ENV) build/asan-ubsan/tests/test_core --gtest_brief=1
+	$(MAKE) --no-print-directory check-tsan
+check-tsan:
+	cmake --preset tsan
+	cmake --build build/tsan -j$(JOBS) --target test_core
+	$(SAN_ENV) build/tsan/tests/test_core --gtest_brief=1 --gtest_filter='$(TSAN_TESTS)'
 
 bench: build
 	$(BUILD)/tests/swiftlet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

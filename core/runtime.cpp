@@ -67,7 +67,23 @@ const TaskStats* RuntimeBase::stats(const std::string& task_name) const {
   return nullptr;
 }
 
+// Overruns are counted where each runtime judges them (lockstep: some only at the end of the
+// tick), so the streak is brought up to date at the task's next run, one run late.
+void RuntimeBase::update_overrun_streak(Entry& e) {
+  TaskStats& st = e.stats;
+  if (st.overruns == st.overruns_seen) {
+    st.overrun_streak = 0;
+    return;
+  }
+  st.overruns_seen = st.overruns;
+  if (++st.overrun_streak == static_cast<uint64_t>(storm_overruns_) && !e.task->spec().world) {
+    ++st.deadline_storms;
+    deadline_storms_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
 int64_t RuntimeBase::execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns) {
+  if (e.has_run) update_overrun_streak(e);
   Tick tick{now_ns, e.has_run ? now_ns - e.last_run_ns : 0, e.stats.runs};
   trace::TaskTrace& tr = e.task->task_trace();
   if (tr.active()) tr.begin_slice(wall_start_ns, now_ns);

@@ -3,6 +3,7 @@
 // ordered by priority (higher first), then by the order they were added; that order is the
 // lockstep execution order and so part of the determinism contract.
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -40,19 +41,29 @@ class RuntimeBase {
   // later ones); nullptr detaches. Without a tracer the runtimes take no extra timestamps.
   void set_tracer(trace::Tracer* tracer);
   trace::Tracer* tracer() const { return tracer_; }
+  // Deadline storms (issue 12): a flight task (not the simulated world's) overrunning its budget
+  // storm_overruns() runs in a row is a storm, counted per task (TaskStats::deadline_storms) and
+  // here, for all tasks, as an atomic a flight task may poll (the mission's failsafe does).
+  void set_storm_overruns(int n) { storm_overruns_ = std::max(1, n); }
+  int storm_overruns() const { return storm_overruns_; }
+  const std::atomic<uint64_t>& deadline_storms() const { return deadline_storms_; }
 
  protected:
   std::vector<Entry>& mutable_entries() { return entries_; }
   // One step of a task at its time now_ns, started at wall time wall_start_ns (the trace slice
   // begins there), with its lateness: the statistics and trace slice every runtime keeps.
   // Returns the wall time at the step's end.
-  static int64_t execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns);
+  int64_t execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns);
 
  private:
   void attach_trace(Task& task);
   int64_t base_tick_ns_;
   std::vector<Entry> entries_;
   trace::Tracer* tracer_ = nullptr;
+  int storm_overruns_ = 5;
+  std::atomic<uint64_t> deadline_storms_{0};
+
+  void update_overrun_streak(Entry& e);
 };
 
 // Deterministic virtual-time runtime (simulation, replay, tests). At every base tick the due

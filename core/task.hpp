@@ -88,6 +88,9 @@ struct TaskStats {
   uint64_t runs = 0;
   uint64_t overruns = 0;    // execution time exceeded the budget (or period)
   uint64_t missed = 0;      // releases skipped because the previous run was still going
+  uint64_t deadline_storms = 0;  // runs of RuntimeBase::storm_overruns() overruns in a row
+  uint64_t overrun_streak = 0;   // overruns in a row so far
+  uint64_t overruns_seen = 0;    // overruns when the streak was last updated
   Histogram exec_ns;
   Histogram lateness_ns;    // release-to-start delay (always 0 in lockstep)
 };

@@ -15,6 +15,7 @@
 
 #include "core/msg/gap_description.hpp"
 #include "core/param_loader.hpp"
+#include "sim/faults.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/platform_path.hpp"
 #include "sim/pose_sensor.hpp"
@@ -62,19 +63,6 @@ struct LandingSimParams {
   }
 };
 
-// Injected faults (DESIGN §4 `fault.*`). detection_gap_s: the down camera goes dark (no frames
-// reach the tag detector) for this long, starting detection_gap_after_s after the pad first came
-// into its view — a forced gap during tracking (issue 05); 0 = none.
-struct FaultParams {
-  double detection_gap_s = 0.0;
-  double detection_gap_after_s = 3.0;
-  template <class V> void visit(V& v) {
-    v.num("detection_gap_s", detection_gap_s, 0.0, 3600.0, "down-camera blackout duration, s (0: none)");
-    v.num("detection_gap_after_s", detection_gap_after_s, 0.0, 3600.0,
-          "blackout start after the pad first comes into the camera's view, s");
-  }
-};
-
 struct SimConfig {
   tasks::FlightConfig flight;   // the mission, vehicle and flight graph
   double duration_s = 60.0;     // time limit in sim time
@@ -87,7 +75,7 @@ struct SimConfig {
   RenderParams render;
   LandingSimParams landing_sim;
   GapTruthParams gap_truth;           // fold_gap: the world's gap where it is not the configured one
-  FaultParams fault;
+  FaultParams fault;                  // injected faults (sim/faults.hpp)
   EventCameraSimParams event_camera;  // App. D's event cameras (worlds that read "event_camera")
   ThrowParams throws;                 // objects thrown at the vehicle (worlds that read "throw")
   PillarParams pillar;                // a static obstacle and its range oracle (worlds that read "pillar")
@@ -109,7 +97,8 @@ struct SimConfig {
     if (reads("render")) v.section("render", render);
     if (reads("landing_sim")) v.section("landing_sim", landing_sim);
     if (reads("gap_truth")) v.section("gap_truth", gap_truth);
-    if (reads("fault")) v.section("fault", fault);
+    fault.detection_gap_keys = reads("fault");
+    v.section("fault", fault);
     if (reads("event_camera")) v.section("event_camera", event_camera);
     if (reads("throw")) v.section("throw", throws);
     if (reads("pillar")) v.section("pillar", pillar);

@@ -40,13 +40,15 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
 
   Channel<msg::StateEstimate>* truth_sensors =
       world_->needs_truth() ? &channels_.make<msg::StateEstimate>("plant->sim_sensors.truth", 16) : nullptr;
+  faults_ = std::make_unique<FaultInjector>(cfg_.fault, vehicle.f_max_N, stream_seed(seed, 11));
   plant_task_ = std::make_unique<SimVehicleTask>(
-      *plant_, *imu_model_, *pose_sensor_,
+      *plant_, *imu_model_, *pose_sensor_, *faults_,
       SimVehicleTask::Channels{motor, arm, plant_imu, plant_pose, truth, truth_sensors});
   plant_task_->set_step_hook(hook);
   tasks::FlightGraph::Bindings bindings{*imu_source_, *pose_source_, motor_sink_.get(), nullptr,
                                         world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
   bindings.servos = servo_sink_.get();
+  bindings.compute_faults = &faults_->compute_faults();
   WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr};
   world_->bind(world_ctx);
   flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);
@@ -71,6 +73,18 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
 SimGraph::~SimGraph() = default;
 
 nlohmann::json SimGraph::world_summary() const { return world_->summary(); }
+
+nlohmann::json SimGraph::truth_summary() const {
+  const PlantState& s = plant_->state();
+  const SimVehicleTask::TruthExtremes& e = plant_task_->extremes();
+  const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  return {{"final_p_W", vec(s.p_WB)},
+          {"final_speed_mps", s.v_WB.norm()},
+          {"max_speed_mps", e.max_speed_mps},
+          {"max_tilt_rad", e.max_tilt_rad},
+          {"max_height_m", e.max_height_m},
+          {"max_ground_speed_mps", e.max_ground_speed_mps}};
+}
 
 void SimGraph::add_to(RuntimeBase& runtime) {
   runtime.add(*plant_task_);

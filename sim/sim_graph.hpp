@@ -48,6 +48,9 @@ class SimGraph {
   // The world's summary.json blocks (MissionWorld::summary), null when it has none.
   nlohmann::json world_summary() const;
   const PlantState& plant_state() const { return plant_->state(); }
+  const FaultInjector& faults() const { return *faults_; }
+  // summary.json `truth`: the true vehicle at the end and its extremes over the run.
+  nlohmann::json truth_summary() const;
 
  private:
   SimConfig cfg_;
@@ -55,6 +58,7 @@ class SimGraph {
   std::unique_ptr<QuadrotorPlant> plant_;
   std::unique_ptr<ImuModel> imu_model_;
   std::unique_ptr<PoseSensor> pose_sensor_;
+  std::unique_ptr<FaultInjector> faults_;
   std::unique_ptr<drivers::ChannelImuSource> imu_source_;
   std::unique_ptr<drivers::ChannelPoseSource> pose_source_;
   std::unique_ptr<drivers::ChannelMotorSink> motor_sink_;

@@ -18,6 +18,8 @@
 #include "pipelines/control/position_controller.hpp"
 #include "pipelines/control/rate_controller.hpp"
 #include "pipelines/estimation/ekf.hpp"
+#include "pipelines/estimation/estimator_health.hpp"
+#include "pipelines/mission/failsafe_overlay.hpp"
 #include "pipelines/mission/mission.hpp"
 #include "pipelines/perception/event/event_detector_params.hpp"
 #include "pipelines/perception/gap_detector.hpp"
@@ -67,6 +69,8 @@ struct FlightConfig {
   const MissionKit* kit = nullptr;  // set with the mission (for_mission)
   std::string vehicle_file = "foldable_580g";
   estimation::EkfParams ekf;
+  estimation::EstimatorHealthParams estimator_health;
+  mission::FailsafeParams failsafe;
   ControllerChoice controller;
   control::PositionControllerParams position_controller;
   control::pampc::PampcRtiParams mpc;
@@ -99,6 +103,8 @@ struct FlightConfig {
     v.text("vehicle_file", vehicle_file, "vehicle description in config/vehicles/, without .yaml");
     v.text("morphology", morphology, "initial arm angles: X, H, O, T, 'a1,a2,a3,a4' (deg) or random; empty: the vehicle's");
     v.section("ekf", ekf);
+    v.section("estimator_health", estimator_health);
+    v.section("failsafe", failsafe);
     v.section("controller", controller);
     v.section("position_controller", position_controller);
     v.section("mpc", mpc);

@@ -85,7 +85,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (est_tag != nullptr) est_out.push_back(est_tag);
   if (est_avoid != nullptr) est_out.push_back(est_avoid);
   if (est_gap != nullptr) est_out.push_back(est_gap);
-  ekf_task_ = std::make_unique<EkfTask>(ekf_, EkfTask::Inputs{imu_ekf, pose_ekf, pose_gap, status_ekf}, std::move(est_out),
+  ekf_task_ = std::make_unique<EkfTask>(ekf_, cfg.estimator_health, EkfTask::Inputs{imu_ekf, pose_ekf, pose_gap, status_ekf}, std::move(est_out),
                                         imu_to_estimate_ns);
   const control::PositionControllerParams position = cfg.position_controller_for_vehicle();
   if (position.c_max_mps2 <= position.c_min_mps2) {
@@ -98,6 +98,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (!pampc_->init(mpc)) throw std::runtime_error("mpc: horizon does not match the compiled solver");
     mpc_ = std::make_unique<MpcTask>(*pampc_, position, s_to_ns(cfg.controller.deadline_ms * 1e-3),
                                      MpcTask::Inputs{est_ctrl, ref_ctrl}, cmd_rate, imu_to_command_ns);
+    mpc_->inject(b.compute_faults);
   } else {
     controller_ = std::make_unique<ControllerTask>(position, ControllerTask::Inputs{est_ctrl, ref_ctrl},
                                                    cmd_rate, imu_to_command_ns);
@@ -109,14 +110,22 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   if (ref_avoid != nullptr) mission_out.reference.push_back(ref_avoid);
   if (arms_rate != nullptr) mission_out.arms.push_back(arms_rate);
   if (arms_rate != nullptr && b.arm_target_observer != nullptr) mission_out.arms.push_back(b.arm_target_observer);
-  mission_logic_ = cfg.kit->make(cfg);
+  // The mission's logic, outermost first: the command gate (onboard), the failsafe, the kit's.
+  std::unique_ptr<mission::Mission> kit_mission = cfg.kit->make(cfg);
+  mission_logic_ = kit_mission.get();
+  auto failsafe = std::make_unique<mission::FailsafeOverlay>(std::move(kit_mission), cfg.failsafe);
+  storm_overruns_ = cfg.failsafe.storm_overruns;
+  failsafe_ = failsafe.get();
+  mission_root_ = std::move(failsafe);
   if (b.command_gate != nullptr) {
     mission::CommandedMissionParams gate = *b.command_gate;
     gate.can_fold = b.servos != nullptr;
-    mission_logic_ = std::make_unique<mission::CommandedMission>(std::move(mission_logic_), gate);
+    auto commanded = std::make_unique<mission::CommandedMission>(std::move(mission_root_), gate);
+    commanded_ = commanded.get();
+    mission_root_ = std::move(commanded);
   }
   mission_out.command_results = b.command_results;
-  mission_ = std::make_unique<MissionTask>(*mission_logic_, est_mission, mission_out,
+  mission_ = std::make_unique<MissionTask>(*mission_root_, est_mission, mission_out,
                                            MissionTask::SensorInputs{det_mission, range_mission, status_avoid, gap_mission,
                                                                      b.ground_commands, b.autopilot_status});
   if (tags) {
@@ -209,6 +218,8 @@ void FlightGraph::add_to(RuntimeBase& runtime) {
   if (controller_) runtime.add(*controller_);
   if (mpc_) runtime.add(*mpc_);
   runtime.add(*mission_);
+  runtime.set_storm_overruns(storm_overruns_);
+  mission_->watch_deadline_storms(&runtime.deadline_storms());
   if (tag_task_) runtime.add(*tag_task_);
   if (gap_task_) runtime.add(*gap_task_);
   // The detector before the avoidance: in lockstep a packet's command is out in the same tick.

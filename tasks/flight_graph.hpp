@@ -29,6 +29,7 @@
 #include "core/runtime.hpp"
 #include "drivers/interfaces.hpp"
 #include "pipelines/mission/commanded_mission.hpp"
+#include "pipelines/mission/failsafe_overlay.hpp"
 #include "tasks/avoidance_task.hpp"
 #include "tasks/controller_task.hpp"
 #include "tasks/event_detector_task.hpp"
@@ -82,6 +83,8 @@ class FlightGraph {
     Channel<msg::AutopilotStatus>* autopilot_status = nullptr;
     Channel<msg::GroundCommand>* ground_commands = nullptr;
     Channel<msg::GroundCommandResult>* command_results = nullptr;
+    // Faults injected into the graph's computation (sim `fault.mpc_*`); nullptr: none.
+    const ComputeFaults* compute_faults = nullptr;
   };
   // Throws std::runtime_error at start-up if a pipeline cannot be built from the parameters.
   FlightGraph(const FlightConfig& cfg, Bindings bindings, Recorder* recorder);
@@ -102,7 +105,11 @@ class FlightGraph {
   const EkfTask& ekf_task() const { return *ekf_task_; }
   const EventDetectorTask* event_detector() const { return event_task_.get(); }
   const AvoidanceTask* avoidance() const { return avoidance_task_.get(); }
+  // The kit's mission (GapMission, ...), inside the failsafe and, onboard, the command gate.
   const mission::Mission& mission_logic() const { return *mission_logic_; }
+  const mission::FailsafeOverlay& failsafe() const { return *failsafe_; }
+  // Onboard only (Bindings::command_gate); nullptr in sim and replay.
+  const mission::CommandedMission* commanded() const { return commanded_; }
   const RateLoopTask& rate_loop() const { return *rate_loop_; }
   // The event cameras the detector runs on (empty without one).
   const std::vector<msg::CameraDescription>& event_cameras() const { return event_cameras_; }
@@ -111,7 +118,11 @@ class FlightGraph {
   ChannelSet channels_;
   control::RateController rate_controller_;
   estimation::Ekf ekf_;
-  std::unique_ptr<mission::Mission> mission_logic_;
+  std::unique_ptr<mission::Mission> mission_root_;  // what the mission task steps
+  const mission::Mission* mission_logic_ = nullptr;
+  mission::FailsafeOverlay* failsafe_ = nullptr;
+  mission::CommandedMission* commanded_ = nullptr;
+  int storm_overruns_ = 5;
   std::unique_ptr<SensorIoTask> sensor_io_;
   std::unique_ptr<RateLoopTask> rate_loop_;
   std::unique_ptr<EkfTask> ekf_task_;

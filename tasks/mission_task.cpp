@@ -35,13 +35,17 @@ void MissionTask::step(const Tick& tick) {
       avoidance_[n_avoid++] = a;
     }
   }
+  const uint64_t storms = storms_ != nullptr ? storms_->load(std::memory_order_relaxed) : 0;
+  const bool storm = storms > storms_seen_;
+  storms_seen_ = storms;
   const mission::Mission::Output o = mission_.step({.estimate = estimate_,
                                                     .detections = {detections_.data(), n_det},
                                                     .ranges = {ranges_.data(), n_range},
                                                     .avoidance = {avoidance_.data(), n_avoid},
                                                     .gaps = {gaps_.data(), n_gaps},
                                                     .commands = {commands_.data(), n_cmd},
-                                                    .autopilot = has_autopilot_ ? &autopilot_ : nullptr},
+                                                    .autopilot = has_autopilot_ ? &autopilot_ : nullptr,
+                                                    .deadline_storm = storm},
                                                    tick.now_ns);
   for (const msg::GroundCommandResult& r : mission_.command_results()) {
     spdlog::info("t={:.3f} s ground command {} {}", ns_to_s(tick.now_ns), r.command_id, r.accepted ? "accepted" : "refused");

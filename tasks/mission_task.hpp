@@ -5,6 +5,7 @@
 // status; fold_gap: gap sightings), all handed in order to the mission's step.
 #pragma once
 #include <array>
+#include <atomic>
 #include <vector>
 
 #include "core/channel.hpp"
@@ -52,6 +53,9 @@ class MissionTask final : public Task {
   }
   void record_arms_to(Recorder::Topic<msg::ArmCommand>* arms) { arms_out_.record_to(arms); }
   // The speed governor's state each step (missions that have one).
+  // The runtime's deadline-storm count (RuntimeBase::deadline_storms): a rise is handed to the
+  // mission (its failsafe hovers and lands). nullptr: not watched.
+  void watch_deadline_storms(const std::atomic<uint64_t>* storms) { storms_ = storms; }
   void record_governor_to(Recorder::Topic<msg::SpeedGovernorStatus>* governor) { governor_out_.record_to(governor); }
 
  private:
@@ -66,6 +70,8 @@ class MissionTask final : public Task {
   msg::AutopilotStatus autopilot_;
   bool has_autopilot_ = false;
   SensorInputs sensors_;
+  const std::atomic<uint64_t>* storms_ = nullptr;
+  uint64_t storms_seen_ = 0;
   const uint16_t counter_tau_ = trace_name("governor_tau_s");
   const uint16_t counter_cap_ = trace_name("governor_cap_mps");
   msg::StateEstimate estimate_;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tasks/mpc_task.hpp"
 
+#include <limits>
+
 #include <cmath>
 
 #include "core/clock.hpp"
@@ -65,14 +67,23 @@ void MpcTask::step(const Tick& tick) {
     if (!prepare_for(tick.now_ns, x)) ++stats_.failures;
     active_ = true;
   }
-  const control::pampc::PampcRti::Result r = mpc_.feedback(x);
+  control::pampc::PampcRti::Result r = mpc_.feedback(x);
+  if (faults_ != nullptr && faults_->mpc_nan.active(tick.now_ns)) r.u0(0) = std::numeric_limits<double>::quiet_NaN();
+  if (r.ok && !r.u0.allFinite()) {  // the solver's own check missed it: never fly it
+    r.ok = false;
+    ++stats_.non_finite;
+    active_ = false;
+  }
   const int64_t t1 = monotonic_now_ns();
   if (r.ok) {
     cmd.armed = true;
     cmd.c_mps2 = r.u0(0);
     cmd.omega_B_des = r.u0.segment<3>(1);
+    in_fallback_ = false;
   } else {
     ++stats_.fallback_ticks;
+    if (!in_fallback_) ++stats_.fallback_entries;
+    in_fallback_ = true;
     cmd = control::position_control(estimate_, msg::sample(reference_, tick.now_ns), fallback_);
   }
   out_.publish(tick, cmd, estimate_.header, fresh);
@@ -83,6 +94,12 @@ void MpcTask::step(const Tick& tick) {
   if (!prepare_for(tick.now_ns + period_ns, mpc_.predict(x, u_applied, ns_to_s(period_ns)))) {
     ++stats_.failures;
     active_ = false;  // the guess is unusable: restart from the estimate next tick
+  }
+  if (faults_ != nullptr && faults_->mpc_slow.active(tick.now_ns)) {
+    // CPU time, not sleep: the runtimes judge overruns on it (a sleep in lockstep costs none).
+    const int64_t burn_to = thread_cpu_now_ns() + faults_->mpc_slow_extra_ns;
+    while (thread_cpu_now_ns() < burn_to) {
+    }
   }
   const int64_t t2 = monotonic_now_ns();
   ++stats_.solves;

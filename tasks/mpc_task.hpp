@@ -14,6 +14,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/recorder.hpp"
 #include "core/task.hpp"
+#include "tasks/compute_faults.hpp"
 #include "tasks/flow_stages.hpp"
 #include "tasks/rate_command_output.hpp"
 #include "core/msg/time.hpp"
@@ -32,6 +33,8 @@ class MpcTask final : public Task {
     uint64_t solves = 0;          // ticks with an RTI (feedback + preparation)
     uint64_t failures = 0;        // preparations whose QP failed or was non-finite
     uint64_t fallback_ticks = 0;  // ticks flown by the position controller
+    uint64_t fallback_entries = 0;  // switches from the MPC to the position controller
+    uint64_t non_finite = 0;      // feedback results the solver called fine but were not finite
     uint64_t overruns = 0;        // feedback + preparation longer than the deadline
     uint64_t qp_iterations = 0;   // interior-point iterations, summed over preparations
     Histogram solve_ns;           // feedback + preparation
@@ -43,6 +46,8 @@ class MpcTask final : public Task {
   void step(const Tick& tick) override;
   void record_to(Recorder::Topic<msg::RateThrustCommand>* topic) { out_.record_to(topic); }
   const Stats& stats() const { return stats_; }
+  // Injected faults (sim); nullptr: none.
+  void inject(const ComputeFaults* faults) { faults_ = faults; }
 
  private:
   // Stage references, point of interest and heading for a horizon starting at t_ns; then prepare.
@@ -57,6 +62,8 @@ class MpcTask final : public Task {
   msg::StateEstimate estimate_;
   msg::ReferenceSegment reference_;
   bool active_ = false;
+  bool in_fallback_ = false;
+  const ComputeFaults* faults_ = nullptr;
   Stats stats_;
   const uint16_t stage_mpc_ = trace_name("controller");
   const uint16_t stage_superseded_ = trace_name(kStageEstimateSuperseded);

@@ -46,6 +46,8 @@ class Mission {
     // (nullptr: no autopilot, as in sim).
     std::span<const msg::GroundCommand> commands = {};
     const msg::AutopilotStatus* autopilot = nullptr;
+    // The executive saw a deadline storm since the last step (RuntimeBase::deadline_storms).
+    bool deadline_storm = false;
   };
   virtual ~Mission() = default;
   virtual Output step(const Inputs& in, int64_t t_ns) = 0;

@@ -259,7 +259,7 @@ int run_onboard(const RunArgs& args) {
 
   const drivers::mavlink::Px4Offboard& px4 = link_task.offboard();
   const auto& st = px4.stats();
-  const auto& mission_logic = static_cast<const mission::CommandedMission&>(flight->mission_logic());
+  const mission::CommandedMission& mission_logic = *flight->commanded();
   RunInfo info;
   info.mission = cfg.flight.mission;
   info.runtime = "realtime";

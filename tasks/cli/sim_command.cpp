@@ -83,6 +83,13 @@ int run_sim(const SimArgs& args) {
   const sim::ScorerTask& scorer = graph.scorer();
   info.success = scorer.success();
   info.failure_reason = scorer.failure_reason();
+  // A mission the failsafe ended did not do its job, however softly it came down (its phase
+  // and the `truth` block say how it ended).
+  if (const mission::FailsafeOverlay& fs = graph.flight().failsafe(); info.success && fs.engagements() > 0) {
+    info.success = false;
+    info.failure_reason = fmt::format("failsafe ({}) at {:.2f} s, ended {}", mission::to_string(fs.cause()),
+                                      ns_to_s(fs.engaged_at_ns()), mission::to_string(fs.phase()));
+  }
   const nlohmann::ordered_json metrics = scorer.metrics();
 
   std::vector<const ChannelBase*> channels = graph.channels();
@@ -91,6 +98,8 @@ int run_sim(const SimArgs& args) {
   const std::map<std::string, const Histogram*> latencies = flight.latencies();
   auto summary = make_summary(info, metrics, *runtime, latencies, channels);
   add_flight_blocks(flight, summary);
+  if (graph.faults().any_configured()) summary["faults"] = graph.faults().summary();
+  summary["truth"] = graph.truth_summary();
   const nlohmann::json world = graph.world_summary();
   if (world.is_object()) {
     for (const auto& [name, block] : world.items()) summary[name] = block;

@@ -72,6 +72,7 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
     t["runs"] = e.stats.runs;
     t["overruns"] = e.stats.overruns;
     t["missed"] = e.stats.missed;
+    t["deadline_storms"] = e.stats.deadline_storms;
     t["exec_us"] = histogram_us(e.stats.exec_ns);
     t["lateness_us"] = histogram_us(e.stats.lateness_ns);
     (spec.world ? sim_tasks : tasks)[spec.name] = t;
@@ -117,11 +118,28 @@ bool write_json(const std::string& path, const nlohmann::ordered_json& j) {
 
 
 void add_flight_blocks(const tasks::FlightGraph& flight, nlohmann::ordered_json& summary) {
+  {
+    const auto& h = flight.ekf_task().health();
+    const auto& c = h.counters();
+    summary["estimator"] = {{"health", msg::to_string(h.health())},
+                            {"rejection_runs", c.rejection_runs},
+                            {"reinitializations", c.reinitializations},
+                            {"dead_reckoning_entries", c.dead_reckoning_entries},
+                            {"lost_entries", c.lost_entries}};
+    const mission::FailsafeOverlay& fs = flight.failsafe();
+    summary["failsafe"] = {{"engagements", fs.engagements()},
+                           {"cause", mission::to_string(fs.cause())},
+                           {"phase", mission::to_string(fs.phase())},
+                           {"engaged_at_s", fs.engaged_at_ns() >= 0 ? nlohmann::ordered_json(ns_to_s(fs.engaged_at_ns()))
+                                                                     : nlohmann::ordered_json(nullptr)}};
+  }
   if (const tasks::MpcTask* mpc = flight.mpc()) {
     const auto& st = mpc->stats();
     summary["mpc"] = {{"solves", st.solves},
                       {"failures", st.failures},
                       {"fallback_ticks", st.fallback_ticks},
+                      {"fallback_entries", st.fallback_entries},
+                      {"non_finite", st.non_finite},
                       {"overruns", st.overruns},
                       {"solve_us", histogram_us(st.solve_ns)},
                       {"feedback_us", histogram_us(st.feedback_ns)},

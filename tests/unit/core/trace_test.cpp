@@ -315,8 +315,10 @@ TEST(Trace, FlowRolesFollowTimeNotDrainOrderAndEndOnce) {
   tracer.add_terminal_stage(end);
   trace::TaskTrace ta;
   trace::TaskTrace tb;
-  ta.attach(&tracer.buffer(a), a, trace::intern("a"));
-  tb.attach(&tracer.buffer(b), b, trace::intern("b"));
+  // Synthetic slice times: stages at the slice's begin + 1, 2, ... ns.
+  const trace::TaskTrace::WallClock zero = [] { return int64_t{0}; };
+  ta.attach(&tracer.buffer(a), a, trace::intern("a"), zero);
+  tb.attach(&tracer.buffer(b), b, trace::intern("b"), zero);
   const int64_t t0 = tracer.epoch_ns();
   // Track b (later in time) is filled first; the end stage repeats for the same id.
   tb.begin_slice(t0 + 5000);
@@ -366,6 +368,46 @@ TEST(Trace, PeriodicDrainHoldsBackRecentEvents) {
   ASSERT_TRUE(writer.close());
   EXPECT_EQ(writer.events_written(), 2u);
   EXPECT_EQ(parse(load(path)).by_phase.at("X").size(), 2u);
+}
+
+// A consumer whose slice began before the producer published (it was still draining its input)
+// stamps the sample's stage when it handles it: after the producer's, so the flow starts there.
+int64_t g_fake_wall_ns = 0;
+TEST(Trace, StagesAreStampedWhenTheyHappenNotAtTheSliceStart) {
+  trace::Tracer tracer;
+  const uint16_t producer = tracer.add_track("producer");
+  const uint16_t consumer = tracer.add_track("consumer");
+  const uint16_t made = trace::intern("made");
+  const uint16_t used = trace::intern("used");
+  tracer.add_terminal_stage(used);
+  const trace::TaskTrace::WallClock fake = [] { return g_fake_wall_ns; };
+  trace::TaskTrace tp;
+  trace::TaskTrace tc;
+  tp.attach(&tracer.buffer(producer), producer, trace::intern("producer"), fake);
+  tc.attach(&tracer.buffer(consumer), consumer, trace::intern("consumer"), fake);
+  const int64_t t0 = tracer.epoch_ns();
+  tc.begin_slice(t0 + 1000);  // the consumer starts draining
+  g_fake_wall_ns = t0 + 3000;
+  tp.begin_slice(t0 + 2000);  // meanwhile, on another core, the producer publishes id 9
+  tp.stage(made, 9);
+  tp.end_slice(t0 + 3500);
+  g_fake_wall_ns = t0 + 4000;
+  tc.stage(used, 9);  // the consumer pops it
+  tc.stage(used, 0);  // same clock reading: still after the previous stage (id 0: no flow)
+  g_fake_wall_ns = t0 + 4500;
+  tc.end_slice(t0 + 4001);  // closed by a clock read before the last stage: stretched to it
+  const std::string path = temp_path("stamped_when_trace.json");
+  trace::ChromeTraceWriter writer(tracer);
+  ASSERT_TRUE(writer.open(path));
+  ASSERT_TRUE(writer.close());
+  Parsed p = parse(load(path));
+  ASSERT_EQ(p.by_phase["s"].size(), 1u);
+  EXPECT_EQ(p.by_phase["s"][0].at("tid"), producer);
+  EXPECT_DOUBLE_EQ(p.by_phase["s"][0].at("ts").get<double>(), 3.0);
+  ASSERT_EQ(p.by_phase["f"].size(), 1u);
+  EXPECT_EQ(p.by_phase["f"][0].at("tid"), consumer);
+  EXPECT_DOUBLE_EQ(p.by_phase["f"][0].at("ts").get<double>(), 4.0);
+  for (const json& st : p.by_phase["i"]) EXPECT_TRUE(inside_a_slice(p, st.at("tid"), st.at("ts")));
 }
 
 TEST(Trace, RealtimeRuntimeWritesValidTrace) {

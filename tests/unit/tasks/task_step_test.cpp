@@ -160,7 +160,7 @@ TEST(EkfTask, PublishesInvalidUntilThePoseArrivesThenTracksIt) {
   Channel<msg::PoseMeasurement> pose("pose", 8);
   Channel<msg::StateEstimate> out("out", 8);
   Histogram latency;
-  EkfTask task(ekf, EkfTask::Inputs{imu, pose}, {&out}, latency);
+  EkfTask task(ekf, estimation::EstimatorHealthParams{}, EkfTask::Inputs{imu, pose}, {&out}, latency);
   for (int i = 1; i <= 4; ++i) {
     msg::ImuSample s;
     s.header.stamp_ns = i * 1'000'000;
