@@ -96,6 +96,23 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
     foreign.push_back(key);
   }
   for (const auto& key : foreign) root.remove(key);
+  // A section every mission reads may hold keys only some missions read (fault: landing's and
+  // tour's down-camera blackout): those are named the same way.
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (!known.contains(key) || !known[key].is_object() || !kv.second.IsMap() || out.reads(key.c_str())) continue;
+    const std::string readers = readers_of(key);
+    if (readers.empty()) continue;
+    std::vector<std::string> theirs;
+    for (const auto& sub : kv.second) {
+      const std::string path = key + "." + sub.first.Scalar();
+      if (known[key].contains(sub.first.Scalar())) continue;
+      errors.push_back(section_origin(path) + ": key '" + path + "': mission '" + mission + "' does not read it (" +
+                       readers + (readers.find(',') == std::string::npos ? " does)" : " do)"));
+      theirs.push_back(sub.first.Scalar());
+    }
+    for (const auto& sub : theirs) root[key].remove(sub);
+  }
   // The sensors are the vehicle's (msg::VehicleDescription): their sections in a mission say where
   // they belong, naming the vehicle file once the mission's vehicle_file has been read.
   std::vector<std::pair<std::string, const char*>> vehicle_sensors;
