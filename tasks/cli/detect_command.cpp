@@ -18,7 +18,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +32,7 @@
 #include "core/msg/gap_description.hpp"
 #include "core/msg/vehicle.hpp"
 #include "pipelines/perception/gap_detector.hpp"
+#include "pipelines/perception/image_decode.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "tasks/cli/commands.hpp"
 
@@ -126,20 +129,40 @@ void print_table(const std::string& file, const perception::GapDetection* d) {
   std::printf("\n");
 }
 
-bool check_images(const std::vector<std::string>& images, int& rc) {
+// The file's bytes, or "" + error (perception::decode_gray_image checks the format).
+bool read_bytes(const std::string& file, std::vector<uint8_t>& bytes, std::string& error) {
   namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    error = "no such image file";
+    return false;
+  }
+  std::ifstream in(file, std::ios::binary);
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    error = "cannot read the file";
+    return false;
+  }
+  return true;
+}
+
+// Every image is checked before the first is detected in: one bad file, one error, no output.
+bool check_images(const std::vector<std::string>& images, int& rc) {
+  std::vector<uint8_t> bytes;
   for (const auto& file : images) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) {
-      rc = bad_input(file + ": no such image file");
-      return false;
-    }
-    if (!cv::haveImageReader(file)) {
-      rc = bad_input(file + ": not an image format OpenCV can read");
+    std::string error;
+    if (!read_bytes(file, bytes, error) || !(error = perception::image_format_error(bytes)).empty()) {
+      rc = bad_input(file + ": " + error);
       return false;
     }
   }
   return true;
+}
+
+cv::Mat read_gray_image(const std::string& file, std::string& error) {
+  std::vector<uint8_t> bytes;
+  if (!read_bytes(file, bytes, error)) return {};
+  return perception::decode_gray_image(bytes, error);
 }
 
 }  // namespace
@@ -176,8 +199,9 @@ int run_detect_gap(const DetectGapArgs& args) {
 
   perception::GapDetector detector(cfg.gap_detector, cfg.camera, cfg.gap);
   for (const auto& file : args.images) {
-    const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);
-    if (image.empty() || image.type() != CV_8UC1) return bad_input(file + ": cannot decode the image");
+    std::string error;
+    const cv::Mat image = read_gray_image(file, error);
+    if (image.empty()) return bad_input(file + ": " + error);
     if (image.cols != cfg.camera.width_px || image.rows != cfg.camera.height_px) {
       return bad_input(file + ": " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                        " image, but the camera in " + args.camera_file + " is " + std::to_string(cfg.camera.width_px) +
@@ -198,7 +222,6 @@ int run_detect_gap(const DetectGapArgs& args) {
 }
 
 int run_detect_tag(const DetectTagArgs& args) {
-  namespace fs = std::filesystem;
   // The options become a YAML mapping read by the flight parameters' own visit(): same ranges,
   // same defaults for what is not given.
   YAML::Node node(YAML::NodeType::Map);
@@ -225,11 +248,8 @@ int run_detect_tag(const DetectTagArgs& args) {
     return bad_input(origins.where(key) + ": key '" + key + "': " + what);
   }
 
-  for (const auto& file : args.images) {
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) return bad_input(file + ": no such image file");
-    if (!cv::haveImageReader(file)) return bad_input(file + ": not an image format OpenCV can read");
-  }
+  int rc = kExitOk;
+  if (!check_images(args.images, rc)) return rc;
 
   // The settings used, on stderr (stdout stays one table or JSON line per image): the flight's
   // decimation is chosen for a 752x480 camera at the exploration height and misses small tags in
@@ -244,8 +264,9 @@ int run_detect_tag(const DetectTagArgs& args) {
   perception::TagDetector detector(params);
   std::vector<perception::TagDetection> detections(kMaxDetectionsPerImage);
   for (const auto& file : args.images) {
-    const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);
-    if (image.empty() || image.type() != CV_8UC1) return bad_input(file + ": cannot decode the image");
+    std::string error;
+    const cv::Mat image = read_gray_image(file, error);
+    if (image.empty()) return bad_input(file + ": " + error);
     const perception::GrayImageView view{image.cols, image.rows, static_cast<int>(image.step[0]), image.data};
     const perception::TagDetectResult r = detector.detect(view, detections);
     if (args.json) {

@@ -151,6 +151,9 @@ TEST(DetectTag, BadInputExitsTwo) {
   std::ofstream(broken, std::ios::binary) << "\x89PNG\r\n\x1a\n truncated";
   expect_bad("detect tag " + broken.string(), broken.string());
   expect_bad("detect tag " + dir.string(), dir.string());  // a directory
+  // Found by fuzz_tag_image: OpenCV's GDCM decoder aborted on it (SIGABRT, not exit 2).
+  expect_bad("detect tag " + std::string(SWIFTLET_SOURCE_DIR) + "/tests/fuzz/regressions/tag_image/gdcm_assert_dicm_at_128.bin",
+             "not a PNG, JPEG, PNM, BMP or TIFF image");
   expect_bad("detect tag " + img + " --family tag36h12", "family");
   expect_bad("detect tag " + img + " --decimate 0", "decimate");
   expect_bad("detect tag " + img + " --decimate 2.5", "decimate");

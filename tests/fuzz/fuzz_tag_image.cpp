@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// `swiftlet detect tag`'s input path: any bytes as an image file, decoded by OpenCV as the
-// command does (cv::imdecode, grayscale), then, when it decodes, the flight's AprilTag detector
+// `swiftlet detect tag`'s input path: any bytes as an image file, decoded as the command does
+// (perception::decode_gray_image: the format gate, then cv::imdecode to grey), then, when it decodes, the flight's AprilTag detector
 // (pipelines/perception/tag_detector.hpp, default parameters) on it. OpenCV sizes its buffer from
 // the header before decoding, so images are capped at 1024 x 1024 pixels
 // (OPENCV_IO_MAX_IMAGE_PIXELS, read once when OpenCV loads: set here and the process re-executed)
@@ -19,6 +19,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "pipelines/perception/image_decode.hpp"
 #include "pipelines/perception/tag_detector.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
@@ -44,14 +45,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static TagDetector detector;  // the decode table is built once (tag36h11: 34 MB)
   static std::array<TagDetection, 64> detections;
 
-  const cv::Mat bytes(1, static_cast<int>(size), CV_8UC1, const_cast<uint8_t*>(data));
-  cv::Mat image;
-  try {
-    image = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    return 0;  // OpenCV throws on some headers (too large): swiftlet's top level makes it exit 2
+  std::string error;
+  const cv::Mat image = decode_gray_image({data, size}, error);
+  if (image.empty()) {
+    FUZZ_CHECK(!error.empty());
+    return 0;
   }
-  if (image.empty() || image.type() != CV_8UC1) return 0;
+  FUZZ_CHECK(image.type() == CV_8UC1);
   const GrayImageView view{image.cols, image.rows, static_cast<int>(image.step[0]), image.data};
   const TagDetectResult r = detector.detect(view, detections);
   FUZZ_CHECK(r.image_ok && r.count >= 0 && r.count <= r.found && r.count <= static_cast<int>(detections.size()));
