@@ -6,7 +6,7 @@ mission succeeded), "failsafe: landed" (the Failsafe overlay ended it on the gro
 failure, with the true touch-down speed and tilt when they tell something.
 
   tools/fault-matrix.py --binary build/release/bin/swiftlet --out out/fault-matrix [--seed 1]
-      [--missions hover,landing] [--faults vio_loss,imu_spikes] [--jobs 2]
+      [--missions hover,landing] [--faults vio_loss,imu_spikes] [--at 8] [--jobs 2]
 """
 import argparse
 import concurrent.futures
@@ -16,7 +16,7 @@ import os
 import subprocess
 import sys
 
-# Every fault starts at 8 s of sim time, when each of these missions is in the air.
+# Every fault starts at 8 s of sim time (--at moves them all), when each of these missions is in the air.
 FAULTS = {
     "none": "",
     "vio_jump": "--set fault.pose_jump.at_s=8 --set fault.pose_jump.for_s=100 --set fault.pose_jump.d_m=[1.5,0,0]",
@@ -59,9 +59,10 @@ def outcome(s):
     return f"{text} ({', '.join(extra)})"
 
 
-def fly(binary, out, mission, fault, seed):
+def fly(binary, out, mission, fault, seed, at_s):
     d = os.path.join(out, f"{mission}__{fault}")
-    cmd = [binary, "sim", mission, "--seed", str(seed), "--out", d] + FAULTS[fault].split()
+    args = FAULTS[fault].replace("at_s=8", f"at_s={at_s:g}")
+    cmd = [binary, "sim", mission, "--seed", str(seed), "--out", d] + args.split()
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         with open(os.path.join(d, "summary.json")) as f:
@@ -77,6 +78,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--missions", default=",".join(MISSIONS))
     ap.add_argument("--faults", default=",".join(FAULTS))
+    ap.add_argument("--at", type=float, default=8.0, help="when every fault starts, s of sim time")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
     missions = a.missions.split(",")
@@ -88,7 +90,7 @@ def main():
     jobs = [(m, f) for f in faults for m in missions if f not in MPC_FAULTS or m in MPC_MISSIONS]
     cells = {}
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
-        for m, f, text in ex.map(lambda mf: fly(a.binary, a.out, mf[0], mf[1], a.seed), jobs):
+        for m, f, text in ex.map(lambda mf: fly(a.binary, a.out, mf[0], mf[1], a.seed, a.at), jobs):
             cells[(m, f)] = text
     print("| fault | " + " | ".join(f"`{m}`" for m in missions) + " |")
     print("|---|" + "---|" * len(missions))
