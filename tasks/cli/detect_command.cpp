@@ -20,7 +20,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -137,9 +136,15 @@ bool read_bytes(const std::string& file, std::vector<uint8_t>& bytes, std::strin
     error = "no such image file";
     return false;
   }
-  std::ifstream in(file, std::ios::binary);
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (!in || size < 0) {
+    error = "cannot read the file";
+    return false;
+  }
+  bytes.resize(static_cast<size_t>(size));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
     error = "cannot read the file";
     return false;
   }

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <iterator>
+#include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -45,8 +45,9 @@ TEST(ImageDecode, OtherBytesAreOneErrorWithoutDecoding) {
   }
   std::ifstream in(std::string(SWIFTLET_SOURCE_DIR) + "/tests/fuzz/regressions/tag_image/gdcm_assert_dicm_at_128.bin",
                    std::ios::binary);
-  const std::vector<uint8_t> dicom((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ASSERT_EQ(dicom.size(), 135u);
+  std::vector<uint8_t> dicom(135);
+  ASSERT_TRUE(in.read(reinterpret_cast<char*>(dicom.data()), 135));
+  EXPECT_EQ(in.peek(), std::char_traits<char>::eof());
   EXPECT_TRUE(decode_gray_image(dicom, error).empty());  // reaching GDCM would abort the test
   EXPECT_EQ(error, "not a PNG, JPEG, PNM, BMP or TIFF image");
 }
