@@ -30,7 +30,9 @@ TEST(ImageDecode, TheAcceptedFormatsDecodeToGrey) {
     ASSERT_FALSE(back.empty()) << ext << ": " << error;
     EXPECT_EQ(back.type(), CV_8UC1) << ext;
     EXPECT_EQ(back.size(), image.size()) << ext;
-    if (std::string(ext) != ".jpg") EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << ext;  // lossless
+    if (std::string(ext) != ".jpg") {  // lossless
+      EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << ext;
+    }
   }
 }
 
