@@ -102,7 +102,8 @@ bool load_sim_config(const std::string& config_dir, const std::string& mission, 
     const std::string key = kv.first.Scalar();
     if (!known.contains(key) || !known[key].is_object() || !kv.second.IsMap() || out.reads(key.c_str())) continue;
     const std::string readers = readers_of(key);
-    if (readers.empty()) continue;
+    // Only when this mission is not one of those readers (a mission's own section is not a world section).
+    if (readers.empty() || (", " + readers + ",").find(", " + mission + ",") != std::string::npos) continue;
     std::vector<std::string> theirs;
     for (const auto& sub : kv.second) {
       const std::string path = key + "." + sub.first.Scalar();
