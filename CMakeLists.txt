@@ -24,6 +24,16 @@ if(SWIFTLET_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The malloc hook (core/malloc_hook.cpp) counts heap allocations per thread and serves the
+# detectors' per-frame arenas. Sanitizers and libFuzzer replace malloc themselves, so builds with
+# them go without it (and report no allocation counts).
+if(SWIFTLET_FUZZ OR CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(_malloc_hook_default OFF)
+else()
+  set(_malloc_hook_default ON)
+endif()
+option(SWIFTLET_MALLOC_HOOK "Link the counting malloc hook into the executables" ${_malloc_hook_default})
+
 add_library(swiftlet_warnings INTERFACE)
 target_compile_options(swiftlet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                        -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference

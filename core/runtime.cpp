@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/clock.hpp"
+#include "core/heap.hpp"
 #include "core/msg/time.hpp"
 #include "core/trace/tracer.hpp"
 
@@ -35,6 +37,8 @@ void RuntimeBase::add(Task& task) {
   }
   Entry entry;
   entry.task = &task;
+  const char* trap = std::getenv("SWIFTLET_HEAP_TRAP");  // wiring time: a debugging aid (core/heap.hpp)
+  entry.heap_trap = trap != nullptr && spec.name == trap;
   // Stable insertion keeps add order among equal priorities.
   const auto pos = std::find_if(entries_.begin(), entries_.end(),
                                 [&](const Entry& e) { return e.task->spec().priority < spec.priority; });
@@ -87,9 +91,16 @@ int64_t RuntimeBase::execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, in
   Tick tick{now_ns, e.has_run ? now_ns - e.last_run_ns : 0, e.stats.runs};
   trace::TaskTrace& tr = e.task->task_trace();
   if (tr.active()) tr.begin_slice(wall_start_ns, now_ns);
+  if (!e.has_run) e.stats.first_run_ns = now_ns;
+  const bool steady = now_ns - e.stats.first_run_ns >= TaskStats::kStartupNs;
+  const uint64_t allocations_before = heap::thread_allocations();
+  if (e.heap_trap && steady) heap::set_thread_trap(true);
   e.task->step(tick);
+  if (e.heap_trap) heap::set_thread_trap(false);
+  const uint64_t allocated = heap::thread_allocations() - allocations_before;
   const int64_t wall_end_ns = monotonic_now_ns();
   if (tr.active()) tr.end_slice(wall_end_ns);
+  (steady ? e.stats.allocations : e.stats.startup_allocations) += allocated;
   e.stats.exec_ns.record(wall_end_ns - wall_start_ns);
   e.stats.lateness_ns.record(lateness_ns);
   ++e.stats.runs;

@@ -25,6 +25,7 @@ class RuntimeBase {
     TaskStats stats;
     int64_t last_run_ns = 0;
     bool has_run = false;
+    bool heap_trap = false;  // named by SWIFTLET_HEAP_TRAP (core/heap.hpp)
   };
 
   explicit RuntimeBase(int64_t base_tick_ns) : base_tick_ns_(base_tick_ns) {}

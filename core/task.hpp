@@ -91,6 +91,12 @@ struct TaskStats {
   uint64_t deadline_storms = 0;  // runs of RuntimeBase::storm_overruns() overruns in a row
   uint64_t overrun_streak = 0;   // overruns in a row so far
   uint64_t overruns_seen = 0;    // overruns when the streak was last updated
+  // Heap allocations in the task's steps (core/heap.hpp; zero in builds without the malloc
+  // hook): in its first kStartupNs of task time, and after — the steady state that must be zero.
+  static constexpr int64_t kStartupNs = 1'000'000'000;
+  uint64_t startup_allocations = 0;
+  uint64_t allocations = 0;
+  int64_t first_run_ns = 0;
   Histogram exec_ns;
   Histogram lateness_ns;    // release-to-start delay (always 0 in lockstep)
 };

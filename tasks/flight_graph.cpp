@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
+
 #include "tasks/mission_kit.hpp"
 
 namespace swiftlet::tasks {
@@ -128,19 +130,26 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
   mission_ = std::make_unique<MissionTask>(*mission_root_, est_mission, mission_out,
                                            MissionTask::SensorInputs{det_mission, range_mission, status_avoid, gap_mission,
                                                                      b.ground_commands, b.autopilot_status});
+  if (tags || gap_camera || sightings) {
+    // OpenCV runs inline on the detector task's thread, at its priority and inside its frame
+    // arena, rather than on a TBB worker pool of ordinary threads competing for the cores.
+    cv::setNumThreads(0);
+  }
   if (tags) {
     tag_detector_ = std::make_unique<perception::TagDetector>(cfg.tag_detector);
     std::vector<Channel<msg::TargetDetection>*> det_out{det_mission};
     if (b.detection_observer != nullptr) det_out.push_back(b.detection_observer);
+    // libapriltag's worker threads would free blocks of the caller's arena: one thread, or the heap.
+    const double arena_mb = cfg.tag_detector.nthreads == 1 ? cfg.tag_detector.arena_mb : 0.0;
     tag_task_ = std::make_unique<TagDetectorTask>(*tag_detector_, cfg.tag_pose, cfg.vehicle.camera, *b.frames, *est_tag,
-                                                  std::move(det_out));
+                                                  std::move(det_out), arena_mb);
   }
   if (gap_camera) {
     gap_detector_ = std::make_unique<perception::GapDetector>(cfg.gap_detector, cfg.vehicle.camera, cfg.gap);
     std::vector<Channel<msg::PoseMeasurement>*> gap_out{pose_gap};
     if (b.gap_pose_observer != nullptr) gap_out.push_back(b.gap_pose_observer);
     gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.vehicle.camera, cfg.gap, *b.frames,
-                                                  std::move(gap_out));
+                                                  std::move(gap_out), cfg.gap_detector.arena_mb);
   }
   if (sightings) {
     // The gap's size is what is looked for: only the pattern's margin and band are taken as known.
@@ -151,7 +160,7 @@ FlightGraph::FlightGraph(const FlightConfig& cfg, Bindings b, Recorder* recorder
     if (b.gap_sighting_observer != nullptr) out.push_back(b.gap_sighting_observer);
     gap_task_ = std::make_unique<GapDetectorTask>(*gap_detector_, cfg.gap_pose, cfg.frames_camera(), cfg.gap,
                                                   *b.frames, std::vector<Channel<msg::PoseMeasurement>*>{},
-                                                  GapDetectorTask::Sightings{est_gap, std::move(out)});
+                                                  cfg.gap_detector.arena_mb, GapDetectorTask::Sightings{est_gap, std::move(out)});
   }
 
   if (needs.event_detector) {

@@ -103,6 +103,7 @@ class FlightGraph {
   const TagDetectorTask* tag_detector() const { return tag_task_.get(); }
   const GapDetectorTask* gap_detector() const { return gap_task_.get(); }
   const EkfTask& ekf_task() const { return *ekf_task_; }
+  const MissionTask& mission_task() const { return *mission_; }
   const EventDetectorTask* event_detector() const { return event_task_.get(); }
   const AvoidanceTask* avoidance() const { return avoidance_task_.get(); }
   // The kit's mission (GapMission, ...), inside the failsafe and, onboard, the command gate.

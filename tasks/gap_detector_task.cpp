@@ -12,10 +12,12 @@ constexpr int64_t kMaxEstimateAge = 20 * kNsPerMs;  // as the tag detector's
 
 GapDetectorTask::GapDetectorTask(perception::GapDetector& detector, const perception::GapPoseParams& params,
                                  const msg::CameraDescription& camera, const msg::GapDescription& gap, FramePool& frames,
-                                 std::vector<Channel<msg::PoseMeasurement>*> out, Sightings sightings)
+                                 std::vector<Channel<msg::PoseMeasurement>*> out, double arena_mb,
+                                 Sightings sightings)
     : detector_(detector), pose_(params, camera, gap), frames_(frames), out_(std::move(out)), camera_(camera),
       estimate_in_(sightings.estimate), sightings_out_(std::move(sightings.out)) {
   frames_.pool().filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
+  if (arena_mb > 0) arena_ = std::make_unique<heap::Arena>("gap_detector", heap::megabytes(arena_mb));
 }
 
 void GapDetectorTask::step(const Tick& tick) {
@@ -27,6 +29,9 @@ void GapDetectorTask::step(const Tick& tick) {
   if (!frames_.take_latest(tick.now_ns, frame)) return;
   ++stats_.frames;
   const int64_t t0 = monotonic_now_ns();
+  // The first frame on the heap: the libraries allocate their lasting state (OpenCV's per-thread
+  // buffers, libapriltag's profile) on first use, and that must not sit in the frame arena.
+  const heap::ArenaScope frame_memory(stats_.frames > 1 ? arena_.get() : nullptr);
   const perception::GrayImageView view{frame.width, frame.height, frame.stride, frames_.pool().data(frame.slot)};
   const bool ok = detector_.detect(view, found_);
   frames_.pool().release(frame.slot);

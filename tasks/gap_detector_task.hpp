@@ -6,8 +6,10 @@
 //  - fold_gap (E.4.4, camera mode; the detector measuring the gap's size): the gap in W from the
 //    vehicle estimate at or before the capture (a short history, as the tag detector keeps) →
 //    msg::GapSighting, for the mission's morphology choice.
-// OpenCV allocates inside detect() (gap_detector.hpp); this task is outside the rate-loop/EKF/MPC path.
+// OpenCV allocates inside detect() (gap_detector.hpp): each frame is processed inside the task's
+// per-frame arena (core/heap.hpp), so those allocations never reach the heap in flight.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -15,6 +17,7 @@
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
 #include "core/frame_pool.hpp"
+#include "core/heap.hpp"
 #include "tasks/frame_input.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
@@ -47,11 +50,12 @@ class GapDetectorTask final : public Task {
   using Sightings = GapSightingOutputs;
   GapDetectorTask(perception::GapDetector& detector, const perception::GapPoseParams& params, const msg::CameraDescription& camera,
                   const msg::GapDescription& gap, FramePool& frames, std::vector<Channel<msg::PoseMeasurement>*> out,
-                  Sightings sightings = {});
+                  double arena_mb, Sightings sightings = {});
   const TaskSpec& spec() const override { return spec_; }
   bool has_input() const override { return !frames_.pool().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
+  const heap::Arena* arena() const { return arena_.get(); }
   // Its outputs, and the frames it takes (what crosses the driver boundary, for replay).
   void record_to(Recorder::Topic<msg::PoseMeasurement>* topic, Recorder::FrameTopic* frames) {
     out_.record_to(topic);
@@ -71,6 +75,7 @@ class GapDetectorTask final : public Task {
   estimation::EstimateHistory<32> history_;
   perception::GapDetection found_;
   Stats stats_;
+  std::unique_ptr<heap::Arena> arena_;  // nullptr: frames are processed on the heap
 };
 
 }  // namespace swiftlet::tasks

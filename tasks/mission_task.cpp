@@ -38,7 +38,12 @@ void MissionTask::step(const Tick& tick) {
   const uint64_t storms = storms_ != nullptr ? storms_->load(std::memory_order_relaxed) : 0;
   const bool storm = storms > storms_seen_;
   storms_seen_ = storms;
-  const mission::Mission::Output o = mission_.step({.estimate = estimate_,
+  mission::Mission::Output o;
+  {
+    // Planning on events (the gap's traverse through NLopt, A.6) allocates; each step's
+    // allocations come from the step arena and are all freed by its end.
+    const heap::ArenaScope step_memory(&arena_);
+    o = mission_.step({.estimate = estimate_,
                                                     .detections = {detections_.data(), n_det},
                                                     .ranges = {ranges_.data(), n_range},
                                                     .avoidance = {avoidance_.data(), n_avoid},
@@ -47,6 +52,7 @@ void MissionTask::step(const Tick& tick) {
                                                     .autopilot = has_autopilot_ ? &autopilot_ : nullptr,
                                                     .deadline_storm = storm},
                                                    tick.now_ns);
+  }
   for (const msg::GroundCommandResult& r : mission_.command_results()) {
     spdlog::info("t={:.3f} s ground command {} {}", ns_to_s(tick.now_ns), r.command_id, r.accepted ? "accepted" : "refused");
     if (results_out_ != nullptr) results_out_->push(r);

@@ -2,13 +2,15 @@
 // mission, 50 Hz: the state machine of the configured mission (mission::Mission) on the newest
 // estimate; publishes the reference segment to follow and the mode. Transitions are logged.
 // Optional inputs (landing: target detections and rangefinder samples; dodge: the avoidance's
-// status; fold_gap: gap sightings), all handed in order to the mission's step.
+// status; fold_gap: gap sightings), all handed in order to the mission's step. The mission steps
+// inside a step arena (core/heap.hpp): what a planning step allocates never reaches the heap.
 #pragma once
 #include <array>
 #include <atomic>
 #include <vector>
 
 #include "core/channel.hpp"
+#include "core/heap.hpp"
 #include "core/publisher.hpp"
 #include "core/recorder.hpp"
 #include "core/msg/commands.hpp"
@@ -52,10 +54,11 @@ class MissionTask final : public Task {
     status_out_.record_to(status);
   }
   void record_arms_to(Recorder::Topic<msg::ArmCommand>* arms) { arms_out_.record_to(arms); }
-  // The speed governor's state each step (missions that have one).
+  const heap::Arena& arena() const { return arena_; }
   // The runtime's deadline-storm count (RuntimeBase::deadline_storms): a rise is handed to the
   // mission (its failsafe hovers and lands). nullptr: not watched.
   void watch_deadline_storms(const std::atomic<uint64_t>* storms) { storms_ = storms; }
+  // The speed governor's state each step (missions that have one).
   void record_governor_to(Recorder::Topic<msg::SpeedGovernorStatus>* governor) { governor_out_.record_to(governor); }
 
  private:
@@ -71,6 +74,8 @@ class MissionTask final : public Task {
   bool has_autopilot_ = false;
   SensorInputs sensors_;
   const std::atomic<uint64_t>* storms_ = nullptr;
+  // NLopt's SLSQP on the traverse's two variables needs a few kB; the summary reports the peak.
+  heap::Arena arena_{"mission", 4u << 20};
   uint64_t storms_seen_ = 0;
   const uint16_t counter_tau_ = trace_name("governor_tau_s");
   const uint16_t counter_cap_ = trace_name("governor_cap_mps");

@@ -5,6 +5,15 @@
 
 namespace swiftlet::tasks {
 
+TagDetectorTask::TagDetectorTask(perception::TagDetector& detector, const perception::TagPoseParams& pose,
+                                 const msg::CameraDescription& camera, FramePool& frames,
+                                 Channel<msg::StateEstimate>& estimate, std::vector<Channel<msg::TargetDetection>*> out,
+                                 double arena_mb)
+    : detector_(detector), pose_(pose), camera_(camera), frames_(frames), estimate_in_(estimate), out_(std::move(out)) {
+  frames_.pool().filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
+  if (arena_mb > 0) arena_ = std::make_unique<heap::Arena>("tag_detector", heap::megabytes(arena_mb));
+}
+
 void TagDetectorTask::step(const Tick& tick) {
   msg::StateEstimate e;
   while (estimate_in_.pop(e)) history_.push(e);
@@ -12,6 +21,9 @@ void TagDetectorTask::step(const Tick& tick) {
   if (!frames_.take_latest(tick.now_ns, frame)) return;
   ++stats_.frames;
   const int64_t t0 = monotonic_now_ns();
+  // The first frame on the heap: the libraries allocate their lasting state (OpenCV's per-thread
+  // buffers, libapriltag's profile) on first use, and that must not sit in the frame arena.
+  const heap::ArenaScope frame_memory(stats_.frames > 1 ? arena_.get() : nullptr);
   const perception::GrayImageView view{frame.width, frame.height, frame.stride, frames_.pool().data(frame.slot)};
   const perception::TagDetectResult r = detector_.detect(view, found_);
   // The pad carries one large tag and possibly a small nested one (tag_pose.hpp): take the

@@ -5,15 +5,18 @@
 // frame's capture time (perception::tag_in_world) → msg::TargetDetection stamped with that time.
 // Estimates (250 Hz) are drained into a short history on every frame: the one used is the last
 // at or before the capture, not the newest — at 5 m/s, 20 ms of staleness is 10 cm on the pad.
-// Older frames waiting in the pool are released unseen. libapriltag allocates inside detect()
-// (tag_detector.hpp); this task is outside the rate-loop/EKF/MPC path and never blocks them.
+// Older frames waiting in the pool are released unseen. libapriltag allocates inside detect():
+// each frame is processed inside the task's per-frame arena (core/heap.hpp), so those
+// allocations never reach the heap in flight.
 #pragma once
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "core/channel.hpp"
 #include "core/publisher.hpp"
 #include "core/frame_pool.hpp"
+#include "core/heap.hpp"
 #include "tasks/frame_input.hpp"
 #include "core/histogram.hpp"
 #include "core/recorder.hpp"
@@ -39,14 +42,12 @@ class TagDetectorTask final : public Task {
   };
   TagDetectorTask(perception::TagDetector& detector, const perception::TagPoseParams& pose,
                   const msg::CameraDescription& camera, FramePool& frames, Channel<msg::StateEstimate>& estimate,
-                  std::vector<Channel<msg::TargetDetection>*> out)
-      : detector_(detector), pose_(pose), camera_(camera), frames_(frames), estimate_in_(estimate), out_(std::move(out)) {
-    frames_.pool().filled().set_wakeup(&wakeup());  // real-time runtime: a frame wakes the task
-  }
+                  std::vector<Channel<msg::TargetDetection>*> out, double arena_mb);
   const TaskSpec& spec() const override { return spec_; }
   bool has_input() const override { return !frames_.pool().empty(); }
   void step(const Tick& tick) override;
   const Stats& stats() const { return stats_; }
+  const heap::Arena* arena() const { return arena_.get(); }
   // Its outputs, and the frames it takes (what crosses the driver boundary, for replay).
   void record_to(Recorder::Topic<msg::TargetDetection>* topic, Recorder::FrameTopic* frames) {
     out_.record_to(topic);
@@ -68,6 +69,7 @@ class TagDetectorTask final : public Task {
   static constexpr int64_t kMaxEstimateAge = 20 * kNsPerMs;
   std::array<perception::TagDetection, 8> found_{};
   Stats stats_;
+  std::unique_ptr<heap::Arena> arena_;  // nullptr: frames are processed on the heap
 };
 
 }  // namespace swiftlet::tasks

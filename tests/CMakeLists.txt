@@ -29,8 +29,10 @@ function(swiftlet_test name dir)
     return()
   endif()
   add_executable(test_${name} ${SRC})
-  target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main swiftlet_warnings)
+  # Every test binary runs on the counting malloc (core/heap.hpp), as the flight binary does.
+  target_link_libraries(test_${name} PRIVATE ${ARGN} swiftlet_malloc_hook GTest::gmock GTest::gtest_main swiftlet_warnings)
   target_compile_definitions(test_${name} PRIVATE
+    SWIFTLET_MALLOC_HOOK=$<BOOL:${SWIFTLET_MALLOC_HOOK}>
     SWIFTLET_DATA_DIR="${SWIFTLET_DATA_DIR}"
     SWIFTLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWIFTLET_BINARY="${SWIFTLET_BINARY_CMD}")
@@ -99,7 +101,7 @@ swiftlet_test(reference reference swiftlet_control PkgConfig::IPOPT)
 file(GLOB BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(BENCH_SRC AND SWIFTLET_SIM)
 add_executable(swiftlet_bench ${BENCH_SRC})
-target_link_libraries(swiftlet_bench PRIVATE swiftlet_sim swiftlet_drivers_events benchmark::benchmark_main swiftlet_warnings)
+target_link_libraries(swiftlet_bench PRIVATE swiftlet_malloc_hook swiftlet_sim swiftlet_drivers_events benchmark::benchmark_main swiftlet_warnings)
 # The gap benchmark reads the gap camera from config/vehicles/gap_830g.yaml; the event decoder
 # benchmark a recording in tests/data.
 target_compile_definitions(swiftlet_bench PRIVATE SWIFTLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

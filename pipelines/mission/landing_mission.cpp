@@ -9,23 +9,27 @@
 
 namespace swiftlet::mission {
 
-std::vector<Eigen::Vector3d> lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z,
-                                                 double spacing) {
-  std::vector<Eigen::Vector3d> wps;
-  const int rows = std::max(1, static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1);
+int lawnmower_rows(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double spacing) {
+  return std::max(1, static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1);
+}
+
+void lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z, double spacing,
+                         std::vector<Eigen::Vector3d>& wps) {
+  wps.clear();
+  const int rows = lawnmower_rows(lo, hi, spacing);
   for (int r = 0; r < rows; ++r) {
     const double y = std::min(lo.y() + r * spacing, hi.y());
     const bool forward = r % 2 == 0;
     wps.emplace_back(forward ? lo.x() : hi.x(), y, z);
     wps.emplace_back(forward ? hi.x() : lo.x(), y, z);
   }
-  return wps;
 }
 
 LandingMission::LandingMission(const LandingMissionParams& params)
     : params_(params), planner_(params.planner), ekf_(params.platform_ekf) {
-  // Exploration rows are fixed by the known area; the height is set at take-off.
-  waypoints_.reserve(64);
+  // Exploration rows are fixed by the known area; the height is set at take-off (climb_from
+  // refills them in place, without allocating in flight).
+  waypoints_.reserve(2 * static_cast<size_t>(lawnmower_rows(params.area_lo_W, params.area_hi_W, params.lawnmower_spacing_m)));
 }
 
 void LandingMission::on_detection(const msg::TargetDetection& d) {
@@ -139,7 +143,7 @@ void LandingMission::descend(const estimation::PlatformPrediction& p, int64_t t_
 void LandingMission::climb_from(const Eigen::Vector3d& from_W, double ground_z, double yaw, int64_t t_ns) {
   yaw_ = yaw;
   explore_z_W_ = ground_z + params_.explore_height_m;
-  waypoints_ = lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, explore_z_W_, params_.lawnmower_spacing_m);
+  lawnmower_waypoints(params_.area_lo_W, params_.area_hi_W, explore_z_W_, params_.lawnmower_spacing_m, waypoints_);
   const Eigen::Vector3d above(from_W.x(), from_W.y(), explore_z_W_);
   ref_ = min_jerk_segment(from_W, above, params_.takeoff_time_s, yaw_, t_ns);
   clock_.enter(msg::MissionMode::Takeoff, t_ns);

@@ -100,9 +100,11 @@ struct LandingMissionParams {
   }
 };
 
-// Boustrophedon rows over [lo, hi] in x-y at height z, rows along x spaced `spacing` in y.
-std::vector<Eigen::Vector3d> lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z,
-                                                 double spacing);
+// Boustrophedon rows over [lo, hi] in x-y at height z, rows along x spaced `spacing` in y, into
+// `wps` (cleared first; two waypoints per row, lawnmower_rows() rows).
+int lawnmower_rows(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double spacing);
+void lawnmower_waypoints(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double z, double spacing,
+                         std::vector<Eigen::Vector3d>& wps);
 
 class LandingMission final : public Mission {
  public:

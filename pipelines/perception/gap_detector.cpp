@@ -2,6 +2,7 @@
 #include "pipelines/perception/gap_detector.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -125,6 +126,25 @@ GapDetector::GapDetector(const GapDetectorParams& params, const msg::CameraDescr
 }
 
 bool GapDetector::detect(const GrayImageView& image, GapDetection& out) {
+  const bool found = detect_in(image, out);
+  release_scratch();
+  return found;
+}
+
+void GapDetector::release_scratch() {
+  const auto release = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
+  release(contours_);
+  release(hierarchy_);
+  release(depth_);
+  release(normalized_);
+  release(approx_);
+  release(quads_);
+  release(quad_of_contour_);
+  release(candidates_);
+  release(side_rays_);
+}
+
+bool GapDetector::detect_in(const GrayImageView& image, GapDetection& out) {
   try {
     if (!image.valid() || image.width != camera_.width_px || image.height != camera_.height_px || image.width < 8 ||
         image.height < 8) {

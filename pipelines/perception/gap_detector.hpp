@@ -110,6 +110,10 @@ struct GapDetectorParams {
   bool measure_size = false;
   double min_opening_m = 0.05;    // measured sides outside [min, max] are not a gap
   double max_opening_m = 3.0;
+  // Memory for one frame's allocations (OpenCV's contours and temporaries) on the detector task's
+  // thread: a per-frame arena (core/heap.hpp), so detection never reaches the heap in flight.
+  // 0: the heap.
+  double arena_mb = 16.0;  // the sim's 752x480 frames peak at ~3 MB (summary gap_detector.arena)
 
   template <class V> void visit(V& v) {
     v.num("canny_low", canny_low, 0.0, 4080.0, "Canny hysteresis low threshold (3x3 Sobel, L2 magnitude)");
@@ -126,6 +130,7 @@ struct GapDetectorParams {
     v.flag("measure_size", measure_size, "measure the opening's size (only the pattern's margin and band are known)");
     v.num("min_opening_m", min_opening_m, 0.01, 100.0, "smallest opening side measure_size accepts, m");
     v.num("max_opening_m", max_opening_m, 0.01, 100.0, "largest opening side measure_size accepts, m");
+    v.num("arena_mb", arena_mb, 0.0, 4096.0, "per-frame arena for the detector thread's allocations, MB (0: the heap)");
   }
 };
 
@@ -145,6 +150,9 @@ class GapDetector {
 
   // The gap in `image` (the camera's size). False: not found, or the view is empty, inconsistent
   // or not the camera's size; then the next call searches the whole image. Not thread-safe.
+  // The contour scratch lives for one call (freed on return), so that everything a frame
+  // allocates is freed by its end and a per-frame arena (core/heap.hpp) empties every frame;
+  // the full-size edge maps are allocated once, on the first call.
   bool detect(const GrayImageView& image, GapDetection& out);
   // Forget the last detection (the next search covers the whole image, symmetry by the image).
   void reset() { has_last_ = false; }
@@ -180,6 +188,8 @@ class GapDetector {
     int outer = -1, inner = -1;  // indices into quads_
   };
 
+  bool detect_in(const GrayImageView& image, GapDetection& out);
+  void release_scratch();
   bool search(const GrayImageView& image, const cv::Rect& roi, GapDetection& out);
   bool group(const GrayImageView& image, const cv::Mat& edges, const cv::Point& offset, GapDetection& out);
   void find_quads();
@@ -214,6 +224,7 @@ class GapDetector {
 
   cv::Mat edges_;    // full-size edge map; the ROI pass writes its sub-rectangle
   cv::Mat grown_;    // the image with its dark areas grown by a pixel (close edges grouped)
+  // Scratch of one detect() call (release_scratch()).
   std::vector<std::vector<cv::Point>> contours_;
   std::vector<cv::Vec4i> hierarchy_;
   std::vector<int> depth_;

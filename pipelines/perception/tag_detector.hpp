@@ -91,6 +91,10 @@ struct TagDetectorParams {
   // tests/data/apriltag decode at 45..193 and the sim's pad at 180..190; 20 keeps all of them
   // and drops decodes that barely clear the bit threshold.
   double min_decision_margin = 20.0;
+  // Memory for one frame's allocations (libapriltag allocates per frame) on the detector task's
+  // thread: a per-frame arena (core/heap.hpp), so detection never reaches the heap in flight.
+  // 0: the heap. Not used with nthreads > 1 (the worker threads free what the caller allocated).
+  double arena_mb = 16.0;  // the sim's 752x480 frames peak at ~2 MB (summary tag_detector.arena)
 
   template <class V> void visit(V& v) {
     static_assert(kTagFamilies.size() == 8);
@@ -105,6 +109,7 @@ struct TagDetectorParams {
     v.num("decode_sharpening", decode_sharpening, 0.0, 10.0, "sharpening of the sampled bits when decoding");
     v.num("nthreads", nthreads, 1, 64, "libapriltag worker threads");
     v.num("min_decision_margin", min_decision_margin, 0.0, 255.0, "detections with a smaller decision margin are dropped");
+    v.num("arena_mb", arena_mb, 0.0, 4096.0, "per-frame arena for the detector thread's allocations, MB (0: the heap)");
   }
 };
 

@@ -26,6 +26,6 @@ target_compile_definitions(swiftlet_cli PRIVATE SWIFTLET_VERSION="${SWIFTLET_VER
                            SWIFTLET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            SWIFTLET_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 add_executable(swiftlet main.cpp)
-target_link_libraries(swiftlet PRIVATE swiftlet_cli swiftlet_warnings)
+target_link_libraries(swiftlet PRIVATE swiftlet_malloc_hook swiftlet_cli swiftlet_warnings)
 # build/<preset>/bin/swiftlet, whichever folder the sources sit in.
 set_target_properties(swiftlet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

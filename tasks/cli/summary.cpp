@@ -7,6 +7,7 @@
 #include <fstream>
 #include <variant>
 
+#include "core/heap.hpp"
 #include "pipelines/mission/speed_governor.hpp"
 #include "tasks/flight_graph.hpp"
 
@@ -73,6 +74,15 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
     t["overruns"] = e.stats.overruns;
     t["missed"] = e.stats.missed;
     t["deadline_storms"] = e.stats.deadline_storms;
+    // Heap allocations in the task's steps after its first second (and in it), when this build
+    // counts them (core/heap.hpp); null otherwise (sanitizer builds).
+    if (heap::counting()) {
+      t["allocations"] = e.stats.allocations;
+      t["startup_allocations"] = e.stats.startup_allocations;
+    } else {
+      t["allocations"] = nullptr;
+      t["startup_allocations"] = nullptr;
+    }
     t["exec_us"] = histogram_us(e.stats.exec_ns);
     t["lateness_us"] = histogram_us(e.stats.lateness_ns);
     (spec.world ? sim_tasks : tasks)[spec.name] = t;
@@ -117,6 +127,21 @@ bool write_json(const std::string& path, const nlohmann::ordered_json& j) {
 }
 
 
+namespace {
+// A detector's per-frame arena (core/heap.hpp); null when its frames are processed on the heap.
+nlohmann::ordered_json arena_json(const heap::Arena* arena) {
+  if (arena == nullptr) return nullptr;
+  const heap::Arena::Stats s = arena->stats();
+  return {{"capacity_mb", static_cast<double>(s.capacity_bytes) / (1024.0 * 1024.0)},
+          {"high_water_mb", static_cast<double>(s.high_water_bytes) / (1024.0 * 1024.0)},
+          {"allocations", s.allocations},
+          {"overflows", s.overflows},
+          {"resets", s.resets},
+          {"held_over", s.held_over},
+          {"held_blocks", s.held_blocks}};
+}
+}  // namespace
+
 void add_flight_blocks(const tasks::FlightGraph& flight, nlohmann::ordered_json& summary) {
   {
     const auto& h = flight.ekf_task().health();
@@ -132,6 +157,7 @@ void add_flight_blocks(const tasks::FlightGraph& flight, nlohmann::ordered_json&
                            {"phase", mission::to_string(fs.phase())},
                            {"engaged_at_s", fs.engaged_at_ns() >= 0 ? nlohmann::ordered_json(ns_to_s(fs.engaged_at_ns()))
                                                                      : nlohmann::ordered_json(nullptr)}};
+    summary["mission_arena"] = arena_json(&flight.mission_task().arena());
   }
   if (const tasks::MpcTask* mpc = flight.mpc()) {
     const auto& st = mpc->stats();
@@ -151,7 +177,17 @@ void add_flight_blocks(const tasks::FlightGraph& flight, nlohmann::ordered_json&
                                {"detections", st.detections},
                                {"from_roi", st.from_roi},
                                {"detect_us", histogram_us(st.detect_ns)},
-                               {"vio_poses_dropped", flight.ekf_task().vio_poses_dropped()}};
+                               {"vio_poses_dropped", flight.ekf_task().vio_poses_dropped()},
+                               {"arena", arena_json(gap->arena())}};
+  }
+  if (const tasks::TagDetectorTask* tag = flight.tag_detector()) {
+    const auto& st = tag->stats();
+    summary["tag_detector"] = {{"frames", st.frames},
+                               {"detections", st.detections},
+                               {"rejected", st.rejected},
+                               {"no_estimate", st.no_estimate},
+                               {"detect_us", histogram_us(st.detect_ns)},
+                               {"arena", arena_json(tag->arena())}};
   }
   if (const tasks::EventDetectorTask* ev = flight.event_detector()) {
     const auto& st = ev->stats();

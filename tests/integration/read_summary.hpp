@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Reads a run's summary.json and fails the test on a metric its mission's scorer does not
 // document (sim/scorers/metric_doc.hpp): every lockstep mission test keeps the glossary complete.
+// It also fails on a flight task's heap allocation after its start-up (tasks.NAME.allocations,
+// core/heap.hpp): every mission test is a guard of the allocation-free real-time path.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -22,6 +24,13 @@ inline nlohmann::json read_summary(const std::filesystem::path& dir) {
   }
   for (const std::string& key : sim::undocumented_metrics(nlohmann::ordered_json(s["metrics"]), kit->metric_docs())) {
     ADD_FAILURE() << mission << " writes metric '" << key << "' that its scorer's metric_docs() does not describe";
+  }
+  for (const auto& [task, t] : s["tasks"].items()) {
+    if (t.contains("allocations") && !t["allocations"].is_null()) {
+      EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u)
+          << mission << ": task '" << task << "' allocated on the heap after its start-up (find where with "
+          << "SWIFTLET_HEAP_TRAP=" << task << " under gdb)";
+    }
   }
   return s;
 }

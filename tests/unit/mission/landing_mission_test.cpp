@@ -86,7 +86,8 @@ Pad circle_pad(double t) {
 }
 
 TEST(LandingMission, LawnmowerCoversTheArea) {
-  const auto wps = lawnmower_waypoints({-10, -10, 0}, {10, 10, 0}, 4.0, 5.0);
+  std::vector<Eigen::Vector3d> wps;
+  lawnmower_waypoints({-10, -10, 0}, {10, 10, 0}, 4.0, 5.0, wps);
   ASSERT_EQ(wps.size(), 10u);
   EXPECT_EQ(wps[0], Eigen::Vector3d(-10, -10, 4));
   EXPECT_EQ(wps[1], Eigen::Vector3d(10, -10, 4));
