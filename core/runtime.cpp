@@ -80,10 +80,17 @@ void RuntimeBase::update_overrun_streak(Entry& e) {
     return;
   }
   st.overruns_seen = st.overruns;
-  if (++st.overrun_streak == static_cast<uint64_t>(storm_overruns_) && !e.task->spec().world) {
+  // The world's tasks and the file writers (TaskSpec::io) are not the flight graph's deadlines.
+  if (++st.overrun_streak == static_cast<uint64_t>(storm_overruns_) && !e.task->spec().world && !e.task->spec().io) {
     ++st.deadline_storms;
     deadline_storms_.fetch_add(1, std::memory_order_relaxed);
   }
+}
+
+void RuntimeBase::missed_in_a_row(Entry& e, uint64_t missed) {
+  if (missed < static_cast<uint64_t>(storm_overruns_) || e.task->spec().world || e.task->spec().io) return;
+  ++e.stats.deadline_storms;
+  deadline_storms_.fetch_add(1, std::memory_order_relaxed);
 }
 
 int64_t RuntimeBase::execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns) {
@@ -221,11 +228,30 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
   const auto& p = std::get<Periodic>(e.task->spec().trigger);
   const int64_t budget = budget_of(e.task->spec());
   int64_t release = start_abs_ns + p.offset_ns;
+  const ReleaseFaults& f = release_faults_;
+  const bool skipped_task = !f.skip_task.empty() && f.skip_task == e.task->spec().name;
+  uint64_t jitter_state = 0x9e3779b97f4a7c15ULL ^ static_cast<uint64_t>(p.period_ns);  // xorshift, per thread
+  uint64_t missed_run = 0;  // releases missed since the last run
   while (!done_.load(std::memory_order_relaxed) && release < end_abs_ns) {
-    const timespec ts = to_timespec(release);
+    int64_t wake_at = release;
+    const int64_t since_start = release - start_abs_ns;
+    if (skipped_task && since_start >= f.skip_from_ns && since_start < f.skip_to_ns) {
+      ++e.stats.missed;
+      ++missed_run;
+      release += p.period_ns;
+      continue;
+    }
+    if (f.jitter_max_ns > 0 && since_start >= f.jitter_from_ns && since_start < f.jitter_to_ns) {
+      jitter_state ^= jitter_state << 13;
+      jitter_state ^= jitter_state >> 7;
+      jitter_state ^= jitter_state << 17;
+      wake_at += static_cast<int64_t>(jitter_state % static_cast<uint64_t>(f.jitter_max_ns + 1));
+    }
+    const timespec ts = to_timespec(wake_at);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     const int64_t wake = monotonic_now_ns();
+    missed_in_a_row(e, missed_run);
     const int64_t end = execute(e, wake - clock_.epoch_ns(), wake, wake - release);
     if (end - wake > budget) ++e.stats.overruns;
     release += p.period_ns;
@@ -234,6 +260,9 @@ void RealtimeRuntime::run_periodic(Entry& e, int64_t start_abs_ns, int64_t end_a
       const int64_t behind = last > release ? (last - release) / p.period_ns + 1 : 0;
       e.stats.missed += static_cast<uint64_t>(behind);
       release += behind * p.period_ns;
+      missed_run = static_cast<uint64_t>(behind);
+    } else {
+      missed_run = 0;
     }
   }
 }
@@ -325,6 +354,7 @@ void RealtimeRuntime::run_for(int64_t duration_ns, const std::atomic<bool>& stop
   const int64_t base = base_tick_ns();
   const int64_t start = ((monotonic_now_ns() + 2 * kNsPerMs) / base + 1) * base;
   clock_.reset_epoch(start);
+  if (on_release_) on_release_(start);
   end_abs_ns_ = start + duration_ns;
   start_abs_ns_.store(start, std::memory_order_release);
   // The supervising thread is not real-time: it only watches for the end or a stop request.

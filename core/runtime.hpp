@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -42,9 +43,10 @@ class RuntimeBase {
   // later ones); nullptr detaches. Without a tracer the runtimes take no extra timestamps.
   void set_tracer(trace::Tracer* tracer);
   trace::Tracer* tracer() const { return tracer_; }
-  // Deadline storms (issue 12): a flight task (not the simulated world's) overrunning its budget
-  // storm_overruns() runs in a row is a storm, counted per task (TaskStats::deadline_storms) and
-  // here, for all tasks, as an atomic a flight task may poll (the mission's failsafe does).
+  // Deadline storms (issue 12): a flight task (not the simulated world's, not a file writer)
+  // overrunning its budget storm_overruns() runs in a row, or missing as many releases in a row,
+  // is a storm, counted per task (TaskStats::deadline_storms) and here, for all tasks, as an
+  // atomic a flight task may poll (the mission's failsafe does).
   void set_storm_overruns(int n) { storm_overruns_ = std::max(1, n); }
   int storm_overruns() const { return storm_overruns_; }
   const std::atomic<uint64_t>& deadline_storms() const { return deadline_storms_; }
@@ -55,6 +57,9 @@ class RuntimeBase {
   // begins there), with its lateness: the statistics and trace slice every runtime keeps.
   // Returns the wall time at the step's end.
   int64_t execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns);
+  // A flight task that missed storm_overruns() releases in a row (starved: the real-time
+  // runtime's skipped releases) is in a deadline storm too.
+  void missed_in_a_row(Entry& e, uint64_t missed);
 
  private:
   void attach_trace(Task& task);
@@ -100,6 +105,20 @@ class RealtimeRuntime final : public RuntimeBase {
     int priority = 0;
   };
   void place(const std::string& task_name, Placement placement) { placements_[task_name] = placement; }
+  // Injected scheduling faults (issue 12, `fault.clock_jitter` / `fault.missed_releases` of the
+  // sim), in ns after the run's start: between jitter_from and jitter_to every periodic task's
+  // release is late by a uniform [0, jitter_max_ns] more; between skip_from and skip_to every
+  // release of task `skip_task` is missed (counted in its `missed`) as if it were starved.
+  struct ReleaseFaults {
+    int64_t jitter_from_ns = 0, jitter_to_ns = 0, jitter_max_ns = 0;
+    std::string skip_task;
+    int64_t skip_from_ns = 0, skip_to_ns = 0;
+  };
+  void set_release_faults(ReleaseFaults faults) { release_faults_ = std::move(faults); }
+  // Called on the supervising thread with the release time (CLOCK_MONOTONIC ns, the epoch of the
+  // runtime clock) just before the task threads are let go: e.g. to record it in the log, which
+  // ties the log's times to the machine's clock. Before run_for.
+  void on_release(std::function<void(int64_t epoch_ns)> callback) { on_release_ = std::move(callback); }
   // Runs every task on its own thread for duration_ns or until `stop` becomes true.
   void run_for(int64_t duration_ns, const std::atomic<bool>& stop);
   bool realtime_scheduling() const { return fifo_granted_.load(); }
@@ -110,6 +129,8 @@ class RealtimeRuntime final : public RuntimeBase {
   void run_on_data(Entry& e, int64_t end_abs_ns);
   void enter_realtime(const TaskSpec& spec);
   std::map<std::string, Placement> placements_;
+  ReleaseFaults release_faults_;  // read-only while threads run
+  std::function<void(int64_t)> on_release_;
   static void thread_body(RealtimeRuntime* self, Entry* e);
   MonotonicClock& clock_;
   std::atomic<int> ready_{0};

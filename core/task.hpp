@@ -31,6 +31,10 @@ struct TaskSpec {
   // apart (summary "sim_tasks"), and in lockstep its time is neither flight latency nor charged
   // to the flight tasks' overrun checks.
   bool world = false;
+  // Writes files (the recorder, the trace writer): the lowest priority, off the real-time path,
+  // its producers never wait on it. It encodes and writes through the heap by design — the one
+  // exception to "no allocation after start-up" (core/heap.hpp), still counted in its stats.
+  bool io = false;
 };
 
 // What a task sees of time. now_ns is the runtime clock (virtual or monotonic since start).

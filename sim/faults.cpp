@@ -15,7 +15,7 @@ bool FaultWindow::active(int64_t t_ns) const {
 }
 
 FaultInjector::FaultInjector(const FaultParams& p, double f_max_N, uint64_t seed)
-    : p_(p), f_max_N_(f_max_N), rng_(seed) {
+    : p_(p), f_max_N_(f_max_N), rng_(seed), seed_(seed) {
   const auto window = [](const FaultWindow& w) {
     tasks::ComputeFaults::Window out;
     if (w.for_s > 0.0) {
@@ -80,13 +80,61 @@ void FaultInjector::motors(msg::MotorCommand& c, int64_t t_ns) {
   }
 }
 
+void FaultInjector::arms(msg::ArmCommand& c, const std::array<double, 4>& theta_rad, int64_t t_ns) {
+  if (!p_.servo_stuck.active(t_ns)) {
+    stuck_latched_ = false;
+    return;
+  }
+  const auto arm = static_cast<size_t>(p_.servo_stuck.arm);
+  if (!stuck_latched_) {
+    stuck_theta_rad_ = theta_rad[arm];
+    stuck_latched_ = true;
+  }
+  c.theta_rad[arm] = stuck_theta_rad_;
+  ++counters_.servo_stuck_ticks;
+}
+
+bool CameraFaults::keep_frame(int64_t t_ns) {
+  if (p_.camera_blackout.active(t_ns)) {
+    ++counters_.frames_blacked_out;
+    return false;
+  }
+  if (p_.camera_drop.active(t_ns) && uniform_(rng_) < p_.camera_drop.frac) {
+    ++counters_.frames_dropped;
+    return false;
+  }
+  return true;
+}
+
+msg::Event CameraFaults::storm_event(int64_t t_ns, int width, int height) {
+  ++counters_.storm_events;
+  msg::Event e;
+  e.t_ns = t_ns;
+  e.x = static_cast<uint16_t>(std::min(width - 1, static_cast<int>(uniform_(rng_) * width)));
+  e.y = static_cast<uint16_t>(std::min(height - 1, static_cast<int>(uniform_(rng_) * height)));
+  e.polarity = uniform_(rng_) < 0.5 ? int8_t{1} : int8_t{-1};
+  return e;
+}
+
+CameraFaults& FaultInjector::camera() {
+  // Streams 1, 2, ... of the injector's seed, in the order the cameras are wired.
+  cameras_.push_back(std::make_unique<CameraFaults>(p_, seed_ + 0x9e3779b97f4a7c15ULL * (cameras_.size() + 1)));
+  return *cameras_.back();
+}
+
 bool FaultInjector::any_configured() const {
   for (const FaultWindow* w : {&p_.imu_dropout, static_cast<const FaultWindow*>(&p_.imu_spike),
                                static_cast<const FaultWindow*>(&p_.imu_bias_jump), &p_.pose_dropout,
                                static_cast<const FaultWindow*>(&p_.pose_jump),
                                static_cast<const FaultWindow*>(&p_.motor_weak),
                                static_cast<const FaultWindow*>(&p_.motor_saturation),
-                               static_cast<const FaultWindow*>(&p_.mpc_slow), &p_.mpc_nan}) {
+                               static_cast<const FaultWindow*>(&p_.mpc_slow), &p_.mpc_nan,
+                               static_cast<const FaultWindow*>(&p_.servo_stuck),
+                               static_cast<const FaultWindow*>(&p_.clock_jitter),
+                               static_cast<const FaultWindow*>(&p_.missed_releases),
+                               static_cast<const FaultWindow*>(&p_.recorder_stall),
+                               static_cast<const FaultWindow*>(&p_.camera_drop), &p_.camera_blackout,
+                               static_cast<const FaultWindow*>(&p_.event_storm)}) {
     if (w->for_s > 0.0) return true;
   }
   return false;
@@ -94,10 +142,18 @@ bool FaultInjector::any_configured() const {
 
 nlohmann::json FaultInjector::summary() const {
   const Counters& c = counters_;
+  CameraFaults::Counters cam;
+  for (const auto& k : cameras_) {
+    cam.frames_dropped += k->counters().frames_dropped;
+    cam.frames_blacked_out += k->counters().frames_blacked_out;
+    cam.storm_events += k->counters().storm_events;
+  }
   return {{"imu_dropped", c.imu_dropped},       {"imu_spikes", c.imu_spikes},
           {"imu_biased", c.imu_biased},         {"poses_dropped", c.poses_dropped},
           {"poses_jumped", c.poses_jumped},     {"motor_weak_ticks", c.motor_weak_ticks},
-          {"motor_saturated_ticks", c.motor_saturated_ticks}};
+          {"motor_saturated_ticks", c.motor_saturated_ticks}, {"servo_stuck_ticks", c.servo_stuck_ticks},
+          {"frames_dropped", cam.frames_dropped}, {"frames_blacked_out", cam.frames_blacked_out},
+          {"storm_events", cam.storm_events}};
 }
 
 }  // namespace swiftlet::sim

@@ -55,13 +55,14 @@ SimEventCameraTask::SimEventCameraTask(const Scene& scene, Channel<ThrownObjects
                                        std::span<const msg::CameraDescription> cameras,
                                        const EventCameraSimParams& params, uint64_t seed,
                                        Channel<msg::StateEstimate>& truth_in,
-                                       std::span<Channel<msg::EventPacket>* const> out)
+                                       std::span<Channel<msg::EventPacket>* const> out, CameraFaults* faults)
     : scene_(scene),
       static_spheres_(scene.spheres.size()),
       static_boxes_(scene.boxes.size()),
       objects_(objects),
       params_(params),
-      truth_in_(truth_in) {
+      truth_in_(truth_in),
+      faults_(faults) {
   if (cameras.empty() || cameras.size() > 2 || out.size() != cameras.size()) {
     throw std::invalid_argument("SimEventCameraTask: one or two cameras, one output channel each");
   }
@@ -201,9 +202,15 @@ void SimEventCameraTask::run(Cam& cam, int64_t now_ns) {
 }
 
 void SimEventCameraTask::collect(Cam& cam) {
-  for (const msg::Event& e : cam.emulator.events()) {
+  const auto add = [&](const msg::Event& e) {
     if (cam.packet.count == msg::EventPacket::kCapacity) flush(cam);
     cam.packet.events[cam.packet.count++] = e;
+  };
+  for (const msg::Event& e : cam.emulator.events()) {
+    add(e);
+    // An event storm: factor - 1 noise events beside each of the scene's, at its time.
+    const int factor = faults_ != nullptr ? faults_->storm_factor(e.t_ns) : 1;
+    for (int k = 1; k < factor; ++k) add(faults_->storm_event(e.t_ns, cam.desc.width_px, cam.desc.height_px));
   }
 }
 

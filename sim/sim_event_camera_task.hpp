@@ -36,6 +36,7 @@
 #include "core/msg/time.hpp"
 #include "core/task.hpp"
 #include "sim/event_camera.hpp"
+#include "sim/faults.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/pixel_rect.hpp"
 #include "sim/render/row_spans.hpp"
@@ -109,7 +110,7 @@ class SimEventCameraTask final : public Task {
   SimEventCameraTask(const Scene& scene, Channel<ThrownObjectsSnapshot>* objects,
                      std::span<const msg::CameraDescription> cameras,
                      const EventCameraSimParams& params, uint64_t seed, Channel<msg::StateEstimate>& truth_in,
-                     std::span<Channel<msg::EventPacket>* const> out);
+                     std::span<Channel<msg::EventPacket>* const> out, CameraFaults* faults = nullptr);
   ~SimEventCameraTask() override;
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
@@ -165,6 +166,7 @@ class SimEventCameraTask final : public Task {
   EventCameraSimParams params_;
   Channel<msg::StateEstimate>& truth_in_;
   std::vector<std::unique_ptr<Cam>> cams_;
+  CameraFaults* faults_;  // event_storm (nullptr: none)
   // Truth history: enough milliseconds to reach back over the longest render interval.
   std::vector<TruthSample> history_;
   size_t history_head_ = 0, history_size_ = 0;

@@ -14,6 +14,7 @@ void SimGapCameraTask::step(const Tick& tick) {
   const int64_t next_ns = t_first_ns_ + std::llround(static_cast<double>(captures_) * 1e9 / rate_hz_);
   if (tick.now_ns < next_ns) return;
   const uint64_t k = captures_++;
+  if (faults_ != nullptr && !faults_->keep_frame(tick.now_ns)) return;
   Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
   T_WB.translate(truth_.p_WB);
   T_WB.rotate(truth_.q_WB);

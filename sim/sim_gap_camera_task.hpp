@@ -12,6 +12,7 @@
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
 #include "core/msg/time.hpp"
+#include "sim/faults.hpp"
 #include "sim/render/camera_renderer.hpp"
 #include "sim/render/scene.hpp"
 
@@ -19,9 +20,10 @@ namespace swiftlet::sim {
 
 class SimGapCameraTask final : public Task {
  public:
+  // faults: camera_drop / camera_blackout (nullptr: none).
   SimGapCameraTask(const Scene& scene, CameraRenderer& camera, Channel<msg::StateEstimate>& truth_in, FramePool& frames,
-                   double camera_rate_hz)
-      : scene_(scene), camera_(camera), truth_in_(truth_in), frames_(frames), rate_hz_(camera_rate_hz) {}
+                   double camera_rate_hz, CameraFaults* faults = nullptr)
+      : scene_(scene), camera_(camera), truth_in_(truth_in), frames_(frames), rate_hz_(camera_rate_hz), faults_(faults) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   uint64_t frames_rendered() const { return rendered_; }
@@ -33,6 +35,7 @@ class SimGapCameraTask final : public Task {
   Channel<msg::StateEstimate>& truth_in_;
   FramePool& frames_;
   double rate_hz_;
+  CameraFaults* faults_;
   int64_t t_first_ns_ = -1;
   uint64_t captures_ = 0;  // capture k at t_first + k / rate (no accumulated rounding)
   uint64_t rendered_ = 0;

@@ -49,7 +49,7 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
                                         world_->observes_reference() ? &ref_scorer : nullptr, &status_scorer};
   bindings.servos = servo_sink_.get();
   bindings.compute_faults = &faults_->compute_faults();
-  WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr};
+  WorldContext world_ctx{channels_, truth_sensors, bindings, recorder != nullptr, faults_.get()};
   world_->bind(world_ctx);
   flight_ = std::make_unique<tasks::FlightGraph>(cfg_.flight, bindings, recorder);
   ScorerContext scorer_ctx{truth, ref_scorer, status_scorer, stop, *pose_sensor_, *flight_, plant_.get()};
@@ -67,6 +67,10 @@ SimGraph::SimGraph(const SimConfig& cfg, uint64_t seed, Recorder* recorder) : cf
           recorder->add_topic<SceneObjectPose>("/scene_objects", 4 * SceneObjectsTask::kMaxObjects));
     }
     recorder_task_ = std::make_unique<tasks::RecorderTask>(*recorder);
+    if (cfg_.fault.recorder_stall.for_s > 0.0) {
+      const int64_t from = s_to_ns(cfg_.fault.recorder_stall.at_s);
+      recorder_task_->stall({from, from + s_to_ns(cfg_.fault.recorder_stall.for_s), s_to_ns(cfg_.fault.recorder_stall.ms * 1e-3)});
+    }
   }
 }
 

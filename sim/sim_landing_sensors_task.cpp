@@ -40,6 +40,7 @@ void SimLandingSensorsTask::step(const Tick& tick) {
       return;
     }
   }
+  if (faults_ != nullptr && !faults_->keep_frame(tick.now_ns)) return;
   // A full pool drops the frame (the detector holds every buffer; the pool counts it).
   if (render_into(ch_.frames, world_.camera, world_.scene, T_WC, frames_, tick.now_ns, frame_seq_)) {
     ++frames_;

@@ -11,6 +11,7 @@
 #include "core/msg/range_sample.hpp"
 #include "core/msg/state_estimate.hpp"
 #include "core/task.hpp"
+#include "sim/faults.hpp"
 #include "core/msg/time.hpp"
 #include "sim/platform_path.hpp"
 #include "sim/rangefinder.hpp"
@@ -40,8 +41,10 @@ class SimLandingSensorsTask final : public Task {
     double gap_s = 0.0;
     double after_s = 0.0;
   };
-  SimLandingSensorsTask(World world, Channels ch, double camera_rate_hz, Blackout blackout)
-      : world_(world), ch_(ch), camera_period_ns_(s_to_ns(1.0 / camera_rate_hz)), blackout_(blackout) {}
+  // faults: camera_drop / camera_blackout (nullptr: none).
+  SimLandingSensorsTask(World world, Channels ch, double camera_rate_hz, Blackout blackout,
+                        CameraFaults* faults = nullptr)
+      : world_(world), ch_(ch), camera_period_ns_(s_to_ns(1.0 / camera_rate_hz)), blackout_(blackout), faults_(faults) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& tick) override;
   uint64_t frames_rendered() const { return frames_; }
@@ -56,6 +59,7 @@ class SimLandingSensorsTask final : public Task {
   uint64_t frames_ = 0;
   uint64_t frame_seq_ = 0;
   Blackout blackout_;
+  CameraFaults* faults_;
   int64_t first_in_view_ns_ = -1;
   uint64_t blacked_out_ = 0;
   msg::StateEstimate truth_;

@@ -11,8 +11,12 @@ void SimVehicleTask::step(const Tick& tick) {
   msg::MotorCommand delivered = motor_;
   faults_.motors(delivered, tick.now_ns);
   plant_.set_motor_command(delivered);
-  msg::ArmCommand arm;
-  if (ch_.arm_in.pop_latest(arm)) plant_.set_arm_command(arm);
+  if (ch_.arm_in.pop_latest(arm_)) has_arm_ = true;
+  if (has_arm_) {
+    msg::ArmCommand servos = arm_;
+    faults_.arms(servos, plant_.state().theta_rad, tick.now_ns);
+    plant_.set_arm_command(servos);
+  }
   plant_.step();
   if (hook_ != nullptr) hook_->after_step(plant_, tick.now_ns);
   // Sensors are stamped in the runtime's clock: the sample of this tick describes the plant now.

@@ -55,6 +55,8 @@ class SimVehicleTask final : public Task {
   FaultInjector& faults_;
   Channels ch_;
   msg::MotorCommand motor_;  // the newest command, as the flight graph sent it
+  msg::ArmCommand arm_;      // likewise for the arms, once one came
+  bool has_arm_ = false;
   TruthExtremes extremes_;
   double start_z_ = 0.0;
   bool started_ = false;

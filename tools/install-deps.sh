@@ -3,6 +3,7 @@
 # what is missing; works as root or through sudo.
 set -euo pipefail
 
+# rt-tests: cyclictest, the OS's own release-lateness baseline for tools/overload-ramp.py.
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
@@ -11,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libapriltag-dev
   coinor-libipopt-dev
+  rt-tests
 )
 
 # npm ships inside some nodejs builds (NodeSource); Debian's separate npm package conflicts with

@@ -14,7 +14,7 @@ namespace swiftlet::trace {
 class TraceWriterTask final : public Task {
  public:
   explicit TraceWriterTask(ChromeTraceWriter& writer, int64_t period_ns = 100 * kNsPerMs)
-      : spec_{"trace_writer", Periodic{period_ns, 0}, 1, -1, 0}, writer_(writer) {}
+      : spec_{.name = "trace_writer", .trigger = Periodic{period_ns, 0}, .priority = 1, .io = true}, writer_(writer) {}
   const TaskSpec& spec() const override { return spec_; }
   void step(const Tick& /*tick*/) override { writer_.drain(); }
 

@@ -68,7 +68,8 @@ class DodgeWorld final : public MissionWorld {
     }
     camera_task_ = std::make_unique<SimEventCameraTask>(scene_, &to_camera, cameras_, cfg_.event_camera,
                                                         stream_seed(seed_, 3), *ctx.truth_sensors,
-                                                        std::span(out.data(), cameras_.size()));
+                                                        std::span(out.data(), cameras_.size()),
+                                                        ctx.faults != nullptr ? &ctx.faults->camera() : nullptr);
     detections_ = &ctx.channels.make<msg::ObstacleDetection>("event_detector->scorer", 64);
     ctx.bindings.obstacle_observer = detections_;
   }

@@ -76,7 +76,8 @@ class FoldGapWorld final : public MissionWorld {
     camera_ = std::make_unique<CameraRenderer>(camera, cfg_.render, stream_seed(seed_, 3));
     frames_ = std::make_unique<FramePool>(camera.width_px, camera.height_px);
     camera_task_ = std::make_unique<SimGapCameraTask>(scene_, *camera_, *ctx.truth_sensors, *frames_,
-                                                      cfg_.flight.perception.camera_rate_hz);
+                                                      cfg_.flight.perception.camera_rate_hz,
+                                                      ctx.faults != nullptr ? &ctx.faults->camera() : nullptr);
     ctx.bindings.frames = frames_.get();
   }
   void add_to(RuntimeBase& runtime) override {

@@ -24,7 +24,8 @@ void LandingWorld::bind(WorldContext& ctx) {
   sensors_ = std::make_unique<SimLandingSensorsTask>(
       SimLandingSensorsTask::World{scene_, pad_.plane, cfg_.pad.size_m, *platform_, *camera_, *rangefinder_},
       SimLandingSensorsTask::Channels{*ctx.truth_sensors, *frames_, range}, cfg_.landing_sim.camera_rate_hz,
-      SimLandingSensorsTask::Blackout{cfg_.fault.detection_gap_s, cfg_.fault.detection_gap_after_s});
+      SimLandingSensorsTask::Blackout{cfg_.fault.detection_gap_s, cfg_.fault.detection_gap_after_s},
+      ctx.faults != nullptr ? &ctx.faults->camera() : nullptr);
   detections_ = &ctx.channels.make<msg::TargetDetection>("tag_detector->scorer", 16);
   ctx.bindings.frames = frames_.get();
   ctx.bindings.range = range_source_.get();

@@ -34,6 +34,7 @@ struct WorldContext {
   Channel<msg::StateEstimate>* truth_sensors;
   tasks::FlightGraph::Bindings& bindings;
   bool recording = false;  // a recorder will poll moving_objects()
+  FaultInjector* faults = nullptr;  // the camera tasks take their faults from it (camera())
 };
 
 // What a scorer reads: plant truth at 1 kHz, the mission's references and modes, the stop flag it

@@ -227,6 +227,7 @@ int run_onboard(const RunArgs& args) {
   }
 
   RealtimeRuntime runtime(clock, kNsPerMs);
+  runtime.on_release([&outputs](int64_t epoch_ns) { outputs.write_clock(epoch_ns); });
   flight->add_to(runtime);
   runtime.add(link_task);
   if (event_task) runtime.add(*event_task);

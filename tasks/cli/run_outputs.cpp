@@ -30,6 +30,12 @@ void RunOutputs::write_config(const nlohmann::json& config) {
   if (recorder_) recorder_->write_now("/config", "swiftlet.RunConfig", R"({"type":"object","title":"RunConfig"})", 0, config.dump());
 }
 
+void RunOutputs::write_clock(int64_t monotonic_epoch_ns) {
+  if (!recorder_) return;
+  const nlohmann::json clock = {{"monotonic_epoch_ns", monotonic_epoch_ns}};
+  recorder_->write_now("/clock", "swiftlet.Clock", R"({"type":"object","title":"Clock"})", 0, clock.dump());
+}
+
 void RunOutputs::attach(RuntimeBase& runtime) {
   if (!tracer_) return;
   runtime.add(*trace_task_);

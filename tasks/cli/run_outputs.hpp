@@ -24,6 +24,9 @@ class RunOutputs {
   bool open(const std::string& dir, bool record, bool trace, std::string& error);
   Recorder* recorder() const { return recorder_.get(); }
   void write_config(const nlohmann::json& config);
+  // The real-time run's release time on CLOCK_MONOTONIC (/clock, at log time 0): log time t is
+  // the machine's monotonic epoch + t (RealtimeRuntime::on_release).
+  void write_clock(int64_t monotonic_epoch_ns);
   // The tracer and its writer task on `runtime` (nothing without --trace). Wiring time.
   void attach(RuntimeBase& runtime);
   // After the run: closes both (an incomplete file is logged), adds the recorder's channels to

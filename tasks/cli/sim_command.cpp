@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <variant>
 
 #include <spdlog/spdlog.h>
 
@@ -28,6 +30,10 @@ int run_sim(const SimArgs& args) {
   if (!sim::load_sim_config(config_dir(), args.mission, args.config_file, args.sets, cfg, errors)) {
     for (const auto& e : errors) std::cerr << "swiftlet: error: " << e << "\n";
     return kExitBadInput;
+  }
+  // The scheduling faults act on the real-time runtime's releases: lockstep has none to disturb.
+  if (!args.realtime && (cfg.fault.clock_jitter.for_s > 0.0 || cfg.fault.missed_releases.for_s > 0.0)) {
+    return bad_input("fault.clock_jitter and fault.missed_releases act on the real-time runtime: add --realtime");
   }
   std::string dir_error;
   if (!prepare_run_dir(args.out_dir, "", dir_error)) return bad_input(dir_error);
@@ -64,7 +70,34 @@ int run_sim(const SimArgs& args) {
   VirtualClock ls_clock;
   if (args.realtime) {
     auto rt = std::make_unique<RealtimeRuntime>(rt_clock, kNsPerMs);
+    const sim::FaultParams& f = cfg.fault;
+    RealtimeRuntime::ReleaseFaults release;
+    if (f.clock_jitter.for_s > 0.0) {
+      release.jitter_from_ns = s_to_ns(f.clock_jitter.at_s);
+      release.jitter_to_ns = release.jitter_from_ns + s_to_ns(f.clock_jitter.for_s);
+      release.jitter_max_ns = s_to_ns(f.clock_jitter.max_us * 1e-6);
+    }
+    if (f.missed_releases.for_s > 0.0) {
+      release.skip_task = f.missed_releases.task;
+      release.skip_from_ns = s_to_ns(f.missed_releases.at_s);
+      release.skip_to_ns = release.skip_from_ns + s_to_ns(f.missed_releases.for_s);
+    }
+    rt->set_release_faults(release);
+    rt->on_release([&outputs](int64_t epoch_ns) { outputs.write_clock(epoch_ns); });
     graph.add_to(*rt);
+    if (!release.skip_task.empty()) {
+      std::string names;
+      bool found = false;
+      for (const auto& e : rt->entries()) {
+        if (!std::holds_alternative<Periodic>(e.task->spec().trigger)) continue;
+        names += (names.empty() ? "" : ", ") + e.task->spec().name;
+        found |= e.task->spec().name == release.skip_task;
+      }
+      if (!found) {
+        return bad_input("fault.missed_releases.task: '" + release.skip_task + "' is not a periodic task of this run (" +
+                         names + ")");
+      }
+    }
     attach_tracer(*rt);
     rt->run_for(limit_ns + kNsPerS, graph.stop);
     info.sim_time_s = ns_to_s(rt_clock.now_ns());

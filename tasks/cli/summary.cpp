@@ -74,6 +74,7 @@ nlohmann::ordered_json make_summary(const RunInfo& info, const nlohmann::ordered
     t["overruns"] = e.stats.overruns;
     t["missed"] = e.stats.missed;
     t["deadline_storms"] = e.stats.deadline_storms;
+    if (spec.io) t["io"] = true;  // writes files; allocates by design (TaskSpec::io)
     // Heap allocations in the task's steps after its first second (and in it), when this build
     // counts them (core/heap.hpp); null otherwise (sanitizer builds).
     if (heap::counting()) {

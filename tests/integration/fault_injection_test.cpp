@@ -9,7 +9,11 @@
 //   a short VIO dropout, a short IMU dropout, a weak motor, thrust saturation: flown through;
 //   a non-finite MPC command: the MPC task flies its position-controller fallback (counted);
 //   a slow MPC: a deadline storm in the executive, and the failsafe hovers and lands — in lockstep
-//   a slow step costs no sim time, so there the baseline only shows the storm go unanswered.
+//   a slow step costs no sim time, so there the baseline only shows the storm go unanswered;
+//   camera frames dropped or blacked out (gap, landing), an event storm (dodge): flown through,
+//   counted;
+//   in the real-time runtime, release jitter is flown through; a starved task (missed releases)
+//   is a deadline storm the failsafe answers by landing — the baseline flies on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -175,6 +179,65 @@ TEST(FaultInjection, ASlowMpcIsADeadlineStormThatTheFailsafeAnswers) {
   EXPECT_TRUE(with.landed_softly()) << with.s["truth"].dump();
   const Flight without = fly("fault_mpc_slow_baseline", "sim pampc_hover_to_hover --seed 1" + slow + kNoFailsafe);
   EXPECT_GE(without.s["tasks"]["mpc"]["deadline_storms"].get<int>(), 1);
+  EXPECT_EQ(without.s["failsafe"]["engagements"].get<int>(), 0);
+}
+
+TEST(FaultInjection, LostAndBlackedOutCameraFramesAreFlownThrough) {
+  const Flight gap = fly("fault_gap_blackout",
+                         "sim gap --seed 1 --set fault.camera_blackout.at_s=3 --set fault.camera_blackout.for_s=1");
+  ASSERT_EQ(gap.exit_code, 0);
+  EXPECT_GE(gap.s["faults"]["frames_blacked_out"].get<int>(), 29);  // 1 s at 30 Hz
+  EXPECT_TRUE(gap.s["metrics"]["passed"].get<bool>());
+  const std::string drops = " --set fault.camera_drop.at_s=0 --set fault.camera_drop.for_s=100 --set fault.camera_drop.frac=0.5";
+  const Flight landing = fly("fault_landing_drops", "sim landing --seed 1" + drops +
+                             " --set fault.camera_blackout.at_s=8 --set fault.camera_blackout.for_s=2");
+  ASSERT_EQ(landing.exit_code, 0);
+  EXPECT_GT(landing.s["faults"]["frames_dropped"].get<int>(), 50);
+  EXPECT_GT(landing.s["faults"]["frames_blacked_out"].get<int>(), 10);
+  EXPECT_TRUE(landing.s["metrics"]["landed"].get<bool>());
+  EXPECT_LT(landing.s["metrics"]["touchdown_err_m"].get<double>(), 0.2);
+  // The frames the camera lost are frames the detector never saw.
+  const Flight clean = fly("fault_landing_clean", "sim landing --seed 1");
+  EXPECT_LT(landing.s["tag_detector"]["frames"].get<int>(), clean.s["tag_detector"]["frames"].get<int>());
+}
+
+TEST(FaultInjection, AnEventStormIsFlownThroughAndCounted) {
+  const Flight storm = fly("fault_storm", "sim dodge --seed 1 --set fault.event_storm.at_s=2 --set fault.event_storm.for_s=3");
+  ASSERT_EQ(storm.exit_code, 0);
+  EXPECT_GT(storm.s["faults"]["storm_events"].get<uint64_t>(), 1'000'000u);
+  EXPECT_EQ(storm.s["metrics"]["hits"].get<int>(), 0);
+  const Flight calm = fly("fault_storm_calm", "sim dodge --seed 1");
+  // Ten times the events went into the detector.
+  EXPECT_GT(storm.s["event_detector"]["events"].get<double>(), 2.0 * calm.s["event_detector"]["events"].get<double>());
+}
+
+TEST(FaultInjection, SchedulingFaultsNeedTheRealtimeRuntime) {
+  const RunResult r = run_swiftlet("sim hover --set fault.clock_jitter.for_s=1 --out " + fresh_dir("fault_jitter_ls").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--realtime"), std::string::npos) << r.output;
+  const RunResult bad = run_swiftlet("sim hover --realtime --set duration_s=1 --set fault.missed_releases.for_s=1 "
+                                     "--set fault.missed_releases.task=nope --out " + fresh_dir("fault_miss_bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("'nope' is not a periodic task"), std::string::npos) << bad.output;
+}
+
+TEST(FaultInjection, ReleaseJitterIsFlownThroughAndAStarvedTaskIsADeadlineStorm) {
+  const Flight jitter = fly("fault_jitter", "sim hover --realtime --seed 1 --set fault.clock_jitter.at_s=3 "
+                                            "--set fault.clock_jitter.for_s=8 --set fault.clock_jitter.max_us=800");
+  ASSERT_EQ(jitter.exit_code, 0);
+  EXPECT_TRUE(jitter.landed_softly());
+  EXPECT_GT(jitter.s["tasks"]["rate_loop"]["lateness_us"]["max"].get<double>(), 400.0);  // the jitter is there
+  const std::string starve = " --set fault.missed_releases.at_s=6 --set fault.missed_releases.for_s=0.5"
+                             " --set fault.missed_releases.task=controller";
+  const Flight with = fly("fault_starved", "sim hover --realtime --seed 1" + starve);
+  EXPECT_GE(with.s["tasks"]["controller"]["missed"].get<int>(), 50);  // 0.5 s at 100 Hz
+  EXPECT_GE(with.s["tasks"]["controller"]["deadline_storms"].get<int>(), 1);
+  EXPECT_EQ(with.s["failsafe"]["cause"], "deadline_storm");
+  EXPECT_EQ(with.s["failsafe"]["phase"], "landed");
+  EXPECT_TRUE(with.landed_softly()) << with.s["truth"].dump();
+  // Baseline: without the failsafe the storm goes unanswered and the mission flies on.
+  const Flight without = fly("fault_starved_baseline", "sim hover --realtime --seed 1" + starve + kNoFailsafe);
+  EXPECT_GE(without.s["tasks"]["controller"]["deadline_storms"].get<int>(), 1);
   EXPECT_EQ(without.s["failsafe"]["engagements"].get<int>(), 0);
 }
 

@@ -2,7 +2,8 @@
 // Reads a run's summary.json and fails the test on a metric its mission's scorer does not
 // document (sim/scorers/metric_doc.hpp): every lockstep mission test keeps the glossary complete.
 // It also fails on a flight task's heap allocation after its start-up (tasks.NAME.allocations,
-// core/heap.hpp): every mission test is a guard of the allocation-free real-time path.
+// core/heap.hpp): every mission test is a guard of the allocation-free real-time path. The file
+// writers (recorder, trace writer: TaskSpec::io) allocate by design and are not checked.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -26,7 +27,7 @@ inline nlohmann::json read_summary(const std::filesystem::path& dir) {
     ADD_FAILURE() << mission << " writes metric '" << key << "' that its scorer's metric_docs() does not describe";
   }
   for (const auto& [task, t] : s["tasks"].items()) {
-    if (t.contains("allocations") && !t["allocations"].is_null()) {
+    if (t.contains("allocations") && !t["allocations"].is_null() && !t.value("io", false)) {
       EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u)
           << mission << ": task '" << task << "' allocated on the heap after its start-up (find where with "
           << "SWIFTLET_HEAP_TRAP=" << task << " under gdb)";

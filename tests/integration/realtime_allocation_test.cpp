@@ -48,6 +48,7 @@ TEST_P(RealtimeMissionAllocations, FlightTasksAllocateNothingAfterStartUp) {
   EXPECT_GT(s["tasks"]["rate_loop"]["runs"].get<uint64_t>(), 4000u);
   for (const auto& [task, t] : s["tasks"].items()) {
     ASSERT_FALSE(t["allocations"].is_null()) << task << ": this build does not count allocations";
+    if (t.value("io", false)) continue;  // a file writer (TaskSpec::io); none in this run
     EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u) << GetParam() << ": " << task;
     RecordProperty(task + "_startup_allocations", std::to_string(t["startup_allocations"].get<uint64_t>()));
   }
@@ -63,6 +64,18 @@ TEST_P(RealtimeMissionAllocations, FlightTasksAllocateNothingAfterStartUp) {
 
 INSTANTIATE_TEST_SUITE_P(EveryMission, RealtimeMissionAllocations, ::testing::ValuesIn(kMissions),
                          [](const auto& info) { return info.param; });
+
+// Recording and tracing add the file writers (which allocate, TaskSpec::io); the flight tasks
+// only push into their lock-free queues.
+TEST(RealtimeAllocations, RecordingAndTracingLeaveTheFlightTasksAllocationFree) {
+  const nlohmann::json s = fly_realtime("landing", "--record --trace");
+  ASSERT_TRUE(s["tasks"].contains("recorder"));
+  EXPECT_TRUE(s["tasks"]["recorder"]["io"].get<bool>());
+  EXPECT_GT(s["tasks"]["recorder"]["allocations"].get<uint64_t>(), 0u);
+  for (const auto& [task, t] : s["tasks"].items()) {
+    if (!t.value("io", false)) EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u) << task;
+  }
+}
 
 // The baseline: the same flight with the detectors' frames on the heap allocates on every frame.
 TEST(RealtimeAllocations, DetectorsWithoutTheirArenasAllocatePerFrame) {

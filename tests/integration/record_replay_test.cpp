@@ -7,6 +7,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iostream>
+#include <vector>
+#include <random>
+#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "core/mcap/mcap_reader.hpp"
+#include "core/clock.hpp"
 #include "core/msg/time.hpp"
 #include "../support/run_swiftlet.hpp"
 #include "read_summary.hpp"
@@ -238,39 +244,93 @@ TEST(RecordReplay, CorruptAndTruncatedLogsGiveTheByteOffset) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
-TEST(RecordReplay, KilledMidFlightLeavesAReadableLog) {
-  const auto dir = fresh_dir("rec_kill");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
+// What @mcap/core's stream reader (tools/mcap-check) decodes of a torn log: messages per topic.
+nlohmann::json official_streaming(const std::string& log) {
+  const std::string cmd = "node " + std::string(SWIFTLET_SOURCE_DIR) + "/tools/mcap-check/check.mjs " + log + " --streaming 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return nullptr;
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  if (pclose(pipe) != 0) {
+    ADD_FAILURE() << out << "\n(missing @mcap/core? run make deps)";
+    return nullptr;
+  }
+  return nlohmann::json::parse(out);
+}
+
+// Data safety (issue 12): SIGKILL at random moments of long real-time flights. Each log reads
+// back, with our streaming reader and with @mcap/core's, up to its last complete chunk, from the
+// start without a hole, and what is lost is at most the open chunk: the kill's time on the log's
+// clock (/clock: the release on CLOCK_MONOTONIC, shared with this process) less the newest IMU
+// sample recovered is under the 0.5 s chunk period plus 0.15 s (the recorder's 20 ms drain, the
+// zstd chunk write, and a loaded machine's scheduling). SWIFTLET_KILLS sets the number of kills
+// (5 here; `make kill-loop` runs 50).
+TEST(RecordReplay, KilledAtRandomMomentsLosesAtMostTheOpenChunk) {
+  const char* env = std::getenv("SWIFTLET_KILLS");
+  const int kills = env != nullptr ? std::max(1, std::atoi(env)) : 5;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> after_s(1.2, 6.0);
+  double worst_loss_s = 0.0;
+  for (int k = 0; k < kills; ++k) {
+    SCOPED_TRACE("kill " + std::to_string(k));
+    const auto dir = fresh_dir("rec_kill_" + std::to_string(k));
     const std::string out = dir.string();
-    // Wall-clock paced so that it is surely mid-flight when killed.
-    execl(SWIFTLET_BINARY, SWIFTLET_BINARY, "sim", "hover", "--realtime", "--record", "--out", out.c_str(),
-          "--log-level", "warn", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Killed mid-flight: once a few chunks are on disk (however slowly this machine started it).
-  for (int i = 0; i < 400; ++i) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      execl(SWIFTLET_BINARY, SWIFTLET_BINARY, "sim", "hover", "--realtime", "--record", "--out", out.c_str(), "--set",
+            "hover.hover_time_s=30", "--set", "duration_s=40", "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Kill a random time after the log is opened (past the first chunk, however slowly this
+    // machine starts the run).
+    for (int i = 0; i < 400; ++i) {
+      std::error_code ec;
+      if (std::filesystem::file_size(dir / "log.mcap", ec) > 0 && !ec) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(after_s(rng)));
+    const int64_t killed_at_ns = monotonic_now_ns();
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+
+    mcap::ReadError stopped;
+    const mcap::LogContents log = mcap::read_log_streaming((dir / "log.mcap").string(), stopped);
+    EXPECT_FALSE(log.complete);
+    EXPECT_FALSE(stopped.what.empty());  // it says where the file ends
+    std::map<uint16_t, std::string> names;
+    for (const auto& c : log.channels) names[c.id] = c.topic;
+    int64_t epoch_ns = -1;
+    std::vector<uint64_t> imu_ns;
+    for (const auto& m : log.messages) {
+      const std::string& topic = names[m.channel_id];
+      if (topic == "/clock") epoch_ns = nlohmann::json::parse(m.data)["monotonic_epoch_ns"].get<int64_t>();
+      if (topic == "/imu") imu_ns.push_back(m.log_time_ns);
+    }
+    ASSERT_GE(epoch_ns, 0) << "no /clock in the log";
+    ASSERT_GT(imu_ns.size(), 400u);
+    // No hole: the 1 kHz IMU samples are all there from the first to the newest recovered.
+    std::sort(imu_ns.begin(), imu_ns.end());
+    const double span_ms = static_cast<double>(imu_ns.back() - imu_ns.front()) * 1e-6;
+    EXPECT_GE(static_cast<double>(imu_ns.size()), 0.99 * span_ms) << "samples missing inside the log";
+    const double loss_s = static_cast<double>(killed_at_ns - epoch_ns - static_cast<int64_t>(imu_ns.back())) * 1e-9;
+    EXPECT_LT(loss_s, 0.65) << "lost more than the open chunk";
+    EXPECT_GT(loss_s, 0.0);
+    worst_loss_s = std::max(worst_loss_s, loss_s);
+    // The official reader decodes the same messages up to the torn chunk.
+    const nlohmann::json official = official_streaming((dir / "log.mcap").string());
+    ASSERT_FALSE(official.is_null());
+    EXPECT_EQ(official["messages"].get<size_t>(), log.messages.size());
+    EXPECT_EQ(official["per_channel"]["/imu"].get<size_t>(), imu_ns.size());
     std::error_code ec;
-    if (std::filesystem::file_size(dir / "log.mcap", ec) > 256 * 1024 && !ec) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::filesystem::remove_all(dir, ec);  // 50 kills' logs would fill a small disk
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status));
-  mcap::ReadError stopped;
-  const mcap::LogContents log = mcap::read_log_streaming((dir / "log.mcap").string(), stopped);
-  const auto counts = topic_counts(log);
-  // Chunks are closed every 0.5 s of flight: what was on disk is recoverable, at least a chunk.
-  ASSERT_TRUE(counts.count("/imu")) << stopped.what;
-  EXPECT_GE(counts.at("/imu"), 500u);
-  EXPECT_FALSE(log.complete);
-  EXPECT_FALSE(stopped.what.empty());  // it says where the file ends
-  mcap::LogContents strict;
-  mcap::ReadError err;
-  EXPECT_FALSE(mcap::read_log((dir / "log.mcap").string(), strict, err));
+  RecordProperty("kills", kills);
+  RecordProperty("worst_loss_ms", std::to_string(1e3 * worst_loss_s));
+  std::cout << kills << " kills: at most " << 1e3 * worst_loss_s << " ms of flight lost\n";
 }
 
 TEST(Report, PlotsARecordedRun) {
