@@ -87,8 +87,15 @@ void RuntimeBase::update_overrun_streak(Entry& e) {
   }
 }
 
+// Starved for storm_overruns() periods of at least 10 ms each (50 ms by default, whatever the
+// task's rate): a fast task briefly delayed on a busy machine without SCHED_FIFO is not a storm.
 void RuntimeBase::missed_in_a_row(Entry& e, uint64_t missed) {
-  if (missed < static_cast<uint64_t>(storm_overruns_) || e.task->spec().world || e.task->spec().io) return;
+  if (e.task->spec().world || e.task->spec().io || missed == 0) return;
+  const auto* p = std::get_if<Periodic>(&e.task->spec().trigger);
+  if (p == nullptr) return;
+  constexpr int64_t kMinStarvedPeriodNs = 10'000'000;
+  const int64_t starved_ns = static_cast<int64_t>(missed) * p->period_ns;
+  if (starved_ns < storm_overruns_ * std::max(p->period_ns, kMinStarvedPeriodNs)) return;
   ++e.stats.deadline_storms;
   deadline_storms_.fetch_add(1, std::memory_order_relaxed);
 }

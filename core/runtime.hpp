@@ -44,9 +44,9 @@ class RuntimeBase {
   void set_tracer(trace::Tracer* tracer);
   trace::Tracer* tracer() const { return tracer_; }
   // Deadline storms (issue 12): a flight task (not the simulated world's, not a file writer)
-  // overrunning its budget storm_overruns() runs in a row, or missing as many releases in a row,
-  // is a storm, counted per task (TaskStats::deadline_storms) and here, for all tasks, as an
-  // atomic a flight task may poll (the mission's failsafe does).
+  // overrunning its budget storm_overruns() runs in a row, or starved of releases as long
+  // (missed_in_a_row), is a storm, counted per task (TaskStats::deadline_storms) and here, for
+  // all tasks, as an atomic a flight task may poll (the mission's failsafe does).
   void set_storm_overruns(int n) { storm_overruns_ = std::max(1, n); }
   int storm_overruns() const { return storm_overruns_; }
   const std::atomic<uint64_t>& deadline_storms() const { return deadline_storms_; }
@@ -57,8 +57,8 @@ class RuntimeBase {
   // begins there), with its lateness: the statistics and trace slice every runtime keeps.
   // Returns the wall time at the step's end.
   int64_t execute(Entry& e, int64_t now_ns, int64_t wall_start_ns, int64_t lateness_ns);
-  // A flight task that missed storm_overruns() releases in a row (starved: the real-time
-  // runtime's skipped releases) is in a deadline storm too.
+  // A flight task starved of storm_overruns() periods in a row (of at least 10 ms each: the
+  // real-time runtime's skipped releases) is in a deadline storm too.
   void missed_in_a_row(Entry& e, uint64_t missed);
 
  private:

@@ -63,7 +63,7 @@ TEST_P(RealtimeMissionAllocations, FlightTasksAllocateNothingAfterStartUp) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryMission, RealtimeMissionAllocations, ::testing::ValuesIn(kMissions),
-                         [](const auto& info) { return info.param; });
+                         [](const ::testing::TestParamInfo<std::string>& mission) { return mission.param; });
 
 // Recording and tracing add the file writers (which allocate, TaskSpec::io); the flight tasks
 // only push into their lock-free queues.
@@ -73,7 +73,9 @@ TEST(RealtimeAllocations, RecordingAndTracingLeaveTheFlightTasksAllocationFree) 
   EXPECT_TRUE(s["tasks"]["recorder"]["io"].get<bool>());
   EXPECT_GT(s["tasks"]["recorder"]["allocations"].get<uint64_t>(), 0u);
   for (const auto& [task, t] : s["tasks"].items()) {
-    if (!t.value("io", false)) EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u) << task;
+    if (!t.value("io", false)) {
+      EXPECT_EQ(t["allocations"].get<uint64_t>(), 0u) << task;
+    }
   }
 }
 

@@ -99,11 +99,13 @@ TEST(Heap, ReallocOfTheTopBlockGrowsInPlace) {
   const ArenaScope scope(&arena);
   auto* p = static_cast<char*>(fresh(16));
   std::memcpy(p, "swiftlet", 9);
+  const auto p_at = reinterpret_cast<uintptr_t>(p);  // compared as numbers: p is not used after realloc
   auto* q = static_cast<char*>(std::realloc(p, 4096));
-  EXPECT_EQ(q, p);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(q), p_at);
   void* r = fresh(16);  // now q is not on top: growing it copies
+  const auto q_at = reinterpret_cast<uintptr_t>(q);
   auto* s = static_cast<char*>(std::realloc(q, 8192));
-  EXPECT_NE(s, q);
+  EXPECT_NE(reinterpret_cast<uintptr_t>(s), q_at);
   EXPECT_TRUE(arena.owns(s));
   EXPECT_STREQ(s, "swiftlet");
   std::free(r);
