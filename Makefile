@@ -6,7 +6,7 @@ MISSION ?= landing
 SEED   ?= 1
 OUT    ?= out/$(MISSION)
 
-.PHONY: all deps configure build sim test flight-test onboard-aarch64 fuzz check-sanitizers check-sanitizers-ci check-tsan bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
+.PHONY: all deps configure build sim test flight-test onboard-aarch64 fuzz check-sanitizers check-sanitizers-ci check-tsan kill-loop overload bench campaign campaign-landing campaign-pampc campaign-dodge campaign-latency campaign-latency-all campaign-fold campaign-tour clean
 
 all: build
 
@@ -89,6 +89,13 @@ check-tsan:
 	cmake --preset tsan
 	cmake --build build/tsan -j$(JOBS) --target test_core
 	$(SAN_ENV) build/tsan/tests/test_core --gtest_brief=1 --gtest_filter='$(TSAN_TESTS)'
+
+# Reliability runs (issue 12), not CI: 50 SIGKILLs of recording real-time flights, each log read
+# back by our reader and @mcap/core (CI runs 5); the event-storm overload ramp against cyclictest.
+kill-loop: build
+	cd $(BUILD) && SWIFTLET_KILLS=50 tests/test_integration --gtest_filter='RecordReplay.KilledAtRandomMomentsLosesAtMostTheOpenChunk'
+overload: build
+	python3 tools/overload-ramp.py --binary $(BUILD)/bin/swiftlet --out out/overload
 
 bench: build
 	$(BUILD)/tests/swiftlet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
