@@ -31,9 +31,17 @@ FAULTS = {
                             "--set fault.motor_saturation.max_frac=0.4",
     "mpc_nan": "--set fault.mpc_nan.at_s=8 --set fault.mpc_nan.for_s=0.5",
     "mpc_slow": "--set fault.mpc_slow.at_s=8 --set fault.mpc_slow.for_s=0.2 --set fault.mpc_slow.extra_ms=15",
+    "camera_drop_0.5": "--set fault.camera_drop.at_s=8 --set fault.camera_drop.for_s=100 --set fault.camera_drop.frac=0.5",
+    "camera_blackout_1s": "--set fault.camera_blackout.at_s=8 --set fault.camera_blackout.for_s=1",
+    "event_storm_x10": "--set fault.event_storm.at_s=8 --set fault.event_storm.for_s=3 --set fault.event_storm.factor=10",
+    "servo_stuck": "--set fault.servo_stuck.at_s=8 --set fault.servo_stuck.for_s=100 --set fault.servo_stuck.arm=0",
 }
-MPC_FAULTS = {"mpc_nan", "mpc_slow"}
+# Faults that act on only some missions' hardware (the rest of the row is "—").
 MPC_MISSIONS = {"pampc_hover_to_hover", "pampc_circle", "pampc_darkness", "track"}
+CAMERA_MISSIONS = {"gap", "landing", "fold_gap", "tour"}
+APPLIES = {"mpc_nan": MPC_MISSIONS, "mpc_slow": MPC_MISSIONS,
+           "camera_drop_0.5": CAMERA_MISSIONS, "camera_blackout_1s": CAMERA_MISSIONS,
+           "event_storm_x10": {"dodge"}, "servo_stuck": {"fold_hover", "fold_circle", "fold_gap", "tour"}}
 MISSIONS = ["hover", "fold_hover", "pampc_hover_to_hover", "landing", "dodge", "gap"]
 
 
@@ -87,7 +95,7 @@ def main():
         if f not in FAULTS:
             sys.exit(f"fault-matrix: unknown fault {f!r} (known: {', '.join(FAULTS)})")
     os.makedirs(a.out, exist_ok=True)
-    jobs = [(m, f) for f in faults for m in missions if f not in MPC_FAULTS or m in MPC_MISSIONS]
+    jobs = [(m, f) for f in faults for m in missions if f not in APPLIES or m in APPLIES[f]]
     cells = {}
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
         for m, f, text in ex.map(lambda mf: fly(a.binary, a.out, mf[0], mf[1], a.seed, a.at), jobs):
