@@ -17,7 +17,11 @@ namespace swiftlet::testing {
 
 inline nlohmann::json read_summary(const std::filesystem::path& dir) {
   const nlohmann::json s = read_json(dir / "summary.json");
-  const std::string mission = s.value("mission", "");
+  // Not s.value("mission", ""): GCC 12 sees a null dereference in nlohmann's string conversion
+  // once it is inlined here (-Wnull-dereference under -Werror).
+  const auto found = s.find("mission");
+  const std::string* name = found != s.end() ? found->get_ptr<const std::string*>() : nullptr;
+  const std::string mission = name != nullptr ? *name : std::string();
   const sim::SimKit* kit = sim::find_sim_kit(mission);
   if (kit == nullptr) {
     ADD_FAILURE() << dir << ": summary of unknown mission '" << mission << "'";
